@@ -1,0 +1,175 @@
+//! Linear analysis of the design model, Eq. (40)-(43): the matrices A and b with
+//! g(x) removed, the poles, the zeros of z/δ, the factorisation
+//! `H(s) = k_p (s - mu1)(s + mu2) / d_p(s)`, and the row vector C~ of Eq. (43).
+//!
+//! C~ is computed from Eq. (46): `z = z_a - z_a'/mu1` for every trajectory of the
+//! linear model means `C = C~ (I - A/mu1)`, so `C~ = C (I - A/mu1)^{-1}`. This is the
+//! same vector as Eq. (43) (it satisfies `C~b = C~Ab = 0`, `C~A²b = -mu1 k_p`, which a
+//! test checks) without the garbled basis matrix.
+
+use crate::math::poly;
+use crate::vehicle::{idx, VehicleModel};
+use nalgebra::{Complex, Matrix4, Vector4};
+
+/// Why the dorsal-only design cannot be built for a vehicle.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    /// (A, b) is not controllable.
+    #[error("(A, b) is not controllable: smallest/largest singular value of the normalised controllability matrix is {ratio:.3e}")]
+    NotControllable {
+        /// sigma_min / sigma_max.
+        ratio: f64,
+    },
+    /// z/δ has no right-half-plane zero, so the dorsal-only design (Eq. 42) does not apply.
+    #[error("z/delta has no right-half-plane zero (zeros: {zeros}); the dorsal-only design of Eq. (42)-(43) needs one, and a minimum-phase vehicle can use the sliding-mode law of Eq. (13)")]
+    NoRightHalfPlaneZero {
+        /// The zeros found, formatted.
+        zeros: String,
+    },
+    /// The zeros are not one positive and one negative real zero as in Eq. (41).
+    #[error("z/delta must have exactly one positive and one negative real zero as in Eq. (41), found: {zeros}")]
+    UnexpectedZeros {
+        /// The zeros found, formatted.
+        zeros: String,
+    },
+    /// mu1 is an eigenvalue of A, so (I - A/mu1) is singular.
+    #[error("I - A/mu1 is singular: mu1 = {mu1} is also a pole")]
+    SingularCTilde {
+        /// The zero.
+        mu1: f64,
+    },
+}
+
+/// The results of Eq. (40)-(43) for one vehicle.
+#[derive(Clone, Debug)]
+pub struct LinearAnalysis {
+    /// Design matrix A (state order z, w, q, theta).
+    pub a: Matrix4<f64>,
+    /// Camber column b of B.
+    pub b: Vector4<f64>,
+    /// Eigenvalues of A [rad/s], sorted by real part.
+    pub poles: Vec<Complex<f64>>,
+    /// Zeros of z/δ [rad/s], sorted by real part.
+    pub zeros: Vec<Complex<f64>>,
+    /// Numerator of z/δ, lowest power first.
+    pub numerator: Vec<f64>,
+    /// Denominator d_p(s), monic, lowest power first.
+    pub denominator: Vec<f64>,
+    /// The unstable zero mu1 [rad/s].
+    pub mu1: f64,
+    /// Minus the stable zero, mu2 [rad/s].
+    pub mu2: f64,
+    /// High-frequency gain k_p [m/s² per m of camber].
+    pub k_p: f64,
+    /// C~ of Eq. (43), in state order (z, w, q, theta).
+    pub c_tilde: Vector4<f64>,
+}
+
+fn format_roots(r: &[Complex<f64>]) -> String {
+    let v: Vec<String> = r
+        .iter()
+        .map(|c| format!("{:.4}{:+.4}i", c.re, c.im))
+        .collect();
+    format!("[{}]", v.join(", "))
+}
+
+/// Runs the linear analysis of Eq. (40)-(43) on the design model.
+pub fn analyze(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
+    let (a, bfull) = model.linear_design();
+    let b: Vector4<f64> = bfull.column(0).into_owned();
+    let mut ctrb = Matrix4::zeros();
+    let mut col = b;
+    for k in 0..4 {
+        let n = col.norm();
+        ctrb.set_column(k, &if n > 0.0 { col / n } else { col });
+        col = a * col;
+    }
+    let sv = ctrb.singular_values();
+    let ratio = sv.min() / sv.max().max(f64::MIN_POSITIVE);
+    if !(ratio > 1e-10) {
+        return Err(AnalysisError::NotControllable { ratio });
+    }
+    let c = Vector4::from_fn(|i, _| if i == idx::Z { 1.0 } else { 0.0 });
+    let (numerator, denominator) = poly::transfer_function(&a, &b, &c);
+    let zeros = poly::roots(&numerator);
+    let mut poles: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+    poles.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    let tol = 1e-9;
+    let rhp: Vec<f64> = zeros
+        .iter()
+        .filter(|z| z.im.abs() < tol && z.re > 0.0)
+        .map(|z| z.re)
+        .collect();
+    if !zeros.iter().any(|z| z.re > 0.0) {
+        return Err(AnalysisError::NoRightHalfPlaneZero {
+            zeros: format_roots(&zeros),
+        });
+    }
+    let lhp: Vec<f64> = zeros
+        .iter()
+        .filter(|z| z.im.abs() < tol && z.re < 0.0)
+        .map(|z| z.re)
+        .collect();
+    if zeros.len() != 2 || rhp.len() != 1 || lhp.len() != 1 {
+        return Err(AnalysisError::UnexpectedZeros {
+            zeros: format_roots(&zeros),
+        });
+    }
+    let mu1 = rhp[0];
+    let mu2 = -lhp[0];
+    let k_p = *numerator.last().expect("numerator of degree 2");
+    let m = Matrix4::identity() - a / mu1;
+    let c_tilde = m
+        .transpose()
+        .lu()
+        .solve(&c)
+        .ok_or(AnalysisError::SingularCTilde { mu1 })?;
+    Ok(LinearAnalysis {
+        a,
+        b,
+        poles,
+        zeros,
+        numerator,
+        denominator,
+        mu1,
+        mu2,
+        k_p,
+        c_tilde,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::VehicleParams;
+    use std::path::Path;
+
+    fn paper() -> VehicleModel {
+        VehicleModel::new(&VehicleParams::load(Path::new("vehicles/paper.toml")).unwrap())
+    }
+
+    #[test]
+    fn c_tilde_satisfies_the_markov_conditions_of_eq_43() {
+        let r = analyze(&paper()).unwrap();
+        let scale = r.k_p.abs() * r.mu1;
+        assert!((r.c_tilde.dot(&r.b)).abs() < 1e-12 * scale);
+        assert!((r.c_tilde.dot(&(r.a * r.b))).abs() < 1e-10 * scale);
+        let third = r.c_tilde.dot(&(r.a * r.a * r.b));
+        assert!(
+            (third + r.mu1 * r.k_p).abs() < 1e-9 * scale,
+            "{third} vs {}",
+            -r.mu1 * r.k_p
+        );
+        assert!((r.c_tilde[idx::Z] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn numerator_depends_only_on_the_pitch_row() {
+        // mu1 - mu2 = a6 and mu1 mu2 = U a5 (RECONSTRUCTION.md).
+        let r = analyze(&paper()).unwrap();
+        let a5 = r.a[(idx::Q, idx::W)];
+        let a6 = r.a[(idx::Q, idx::Q)];
+        assert!((r.mu1 - r.mu2 - a6).abs() < 1e-9);
+        assert!((r.mu1 * r.mu2 - 3.6 * a5).abs() < 1e-8);
+    }
+}

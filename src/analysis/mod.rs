@@ -1,0 +1,5 @@
+//! Linear analysis of the design model (Eq. 40-43).
+
+mod linear;
+
+pub use linear::{analyze, AnalysisError, LinearAnalysis};

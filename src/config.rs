@@ -1,0 +1,85 @@
+//! Loading TOML input files (vehicles, scenarios) with one-line errors that name
+//! the file, the field and the problem.
+
+use serde::de::DeserializeOwned;
+use std::path::{Path, PathBuf};
+
+/// An input file that could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{file}: cannot read file: {message}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The operating system's reason.
+        message: String,
+    },
+    /// Malformed TOML, an unknown field, a missing field or a wrong type.
+    #[error("{file}:{line}: {message}")]
+    Parse {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line of the offending item.
+        line: usize,
+        /// The parser's message, on one line (names the field).
+        message: String,
+    },
+    /// A value that parsed but is not acceptable.
+    #[error("{file}: field `{field}`: {problem}")]
+    Invalid {
+        /// The file.
+        file: PathBuf,
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+}
+
+impl ConfigError {
+    /// An [`ConfigError::Invalid`] for `field` of `file`.
+    pub fn invalid(file: &Path, field: impl Into<String>, problem: impl Into<String>) -> Self {
+        Self::Invalid {
+            file: file.to_path_buf(),
+            field: field.into(),
+            problem: problem.into(),
+        }
+    }
+}
+
+/// Reads and deserialises a TOML file.
+pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    parse_toml(path, &text)
+}
+
+/// Deserialises TOML text that came from `path`.
+pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
+    toml::from_str(text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+            .unwrap_or(0);
+        ConfigError::Parse {
+            file: path.to_path_buf(),
+            line,
+            message: e.message().split_whitespace().collect::<Vec<_>>().join(" "),
+        }
+    })
+}
+
+/// Resolves `relative` against the folder holding `base_file`.
+pub fn resolve_beside(base_file: &Path, relative: &Path) -> PathBuf {
+    if relative.is_absolute() {
+        relative.to_path_buf()
+    } else {
+        base_file
+            .parent()
+            .unwrap_or_else(|| Path::new("."))
+            .join(relative)
+    }
+}

@@ -1,0 +1,208 @@
+//! Reference depth trajectories y_r(t) and their first three derivatives:
+//! the second-order command generator of Eq. (8),
+//! `y'' + 2 zeta_r omega_r y' + omega_r² y = omega_r² z*`, and the fourth-order one
+//! used in the simulations, `(s + lambda_c)^4 y_r = lambda_c^4 z*`.
+//!
+//! Both start at rest at the initial depth and are evaluated in closed form, so
+//! the reference carries no integration error.
+
+use nalgebra::Complex;
+
+/// A command generator. All start at rest at `initial_depth`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CommandGenerator {
+    /// Eq. (8) with damping ratio `zeta` [-] and natural frequency `omega` [rad/s].
+    SecondOrder {
+        /// Damping ratio zeta_r > 0.
+        zeta: f64,
+        /// Natural frequency omega_r > 0 [rad/s].
+        omega: f64,
+        /// Start depth [m].
+        initial_depth: f64,
+        /// Target depth z* [m].
+        target_depth: f64,
+    },
+    /// `(s + lambda)^4 y_r = lambda^4 z*`, lambda [1/s].
+    FourthOrder {
+        /// Pole lambda_c > 0 [1/s].
+        lambda: f64,
+        /// Start depth [m].
+        initial_depth: f64,
+        /// Target depth z* [m].
+        target_depth: f64,
+    },
+}
+
+/// Why a command generator was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CommandError {
+    /// A parameter that must be positive is not.
+    #[error("{name} must be positive and finite, got {value}")]
+    NotPositive {
+        /// Parameter name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), CommandError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CommandError::NotPositive { name, value })
+    }
+}
+
+impl CommandGenerator {
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), CommandError> {
+        match *self {
+            Self::SecondOrder { zeta, omega, .. } => {
+                positive("zeta", zeta)?;
+                positive("omega", omega)
+            }
+            Self::FourthOrder { lambda, .. } => positive("lambda_c", lambda),
+        }
+    }
+
+    /// The target depth z* [m].
+    pub fn target_depth(&self) -> f64 {
+        match *self {
+            Self::SecondOrder { target_depth, .. } | Self::FourthOrder { target_depth, .. } => {
+                target_depth
+            }
+        }
+    }
+
+    /// `[y_r, y_r', y_r'', y_r''']` at time `t` [s] (SI units).
+    pub fn reference(&self, t: f64) -> [f64; 4] {
+        let t = t.max(0.0);
+        match *self {
+            Self::FourthOrder {
+                lambda,
+                initial_depth,
+                target_depth,
+            } => {
+                let e0 = initial_depth - target_depth;
+                let tau = lambda * t;
+                let ex = (-tau).exp();
+                let (t2, t3) = (tau * tau, tau * tau * tau);
+                [
+                    target_depth + e0 * ex * (1.0 + tau + t2 / 2.0 + t3 / 6.0),
+                    -e0 * lambda * ex * t3 / 6.0,
+                    -e0 * lambda * lambda * ex * (t2 / 2.0 - t3 / 6.0),
+                    -e0 * lambda.powi(3) * ex * (tau - t2 + t3 / 6.0),
+                ]
+            }
+            Self::SecondOrder {
+                zeta,
+                omega,
+                initial_depth,
+                target_depth,
+            } => {
+                let e0 = initial_depth - target_depth;
+                let mut out = [target_depth, 0.0, 0.0, 0.0];
+                if (zeta - 1.0).abs() < 1e-9 {
+                    let tau = omega * t;
+                    let ex = (-tau).exp();
+                    out[0] += e0 * (1.0 + tau) * ex;
+                    out[1] = -e0 * omega * tau * ex;
+                    out[2] = -e0 * omega * omega * (1.0 - tau) * ex;
+                    out[3] = -e0 * omega.powi(3) * (tau - 2.0) * ex;
+                } else {
+                    // e(t) = c1 e^{r1 t} + c2 e^{r2 t}, e(0) = e0, e'(0) = 0.
+                    let disc = Complex::new(zeta * zeta - 1.0, 0.0).sqrt() * omega;
+                    let r1 = Complex::new(-zeta * omega, 0.0) + disc;
+                    let r2 = Complex::new(-zeta * omega, 0.0) - disc;
+                    let c1 = -r2 * e0 / (r1 - r2);
+                    let c2 = r1 * e0 / (r1 - r2);
+                    let (x1, x2) = ((r1 * t).exp() * c1, (r2 * t).exp() * c2);
+                    let (mut p1, mut p2) = (Complex::new(1.0, 0.0), Complex::new(1.0, 0.0));
+                    for (k, o) in out.iter_mut().enumerate() {
+                        if k > 0 {
+                            p1 *= r1;
+                            p2 *= r2;
+                        }
+                        *o += (x1 * p1 + x2 * p2).re;
+                    }
+                }
+                out
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central differences of `reference` against its own derivatives.
+    fn check_derivatives(g: CommandGenerator) {
+        let h = 1e-5;
+        for &t in &[0.3, 1.0, 2.5, 7.0, 15.0] {
+            let (a, b) = (g.reference(t - h), g.reference(t + h));
+            let r = g.reference(t);
+            for k in 0..3 {
+                let fd = (b[k] - a[k]) / (2.0 * h);
+                assert!(
+                    (fd - r[k + 1]).abs() < 1e-6,
+                    "{g:?} t={t} k={k}: {fd} vs {}",
+                    r[k + 1]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fourth_order_starts_at_rest_and_converges() {
+        let g = CommandGenerator::FourthOrder {
+            lambda: 0.45,
+            initial_depth: 0.0,
+            target_depth: 1.0,
+        };
+        assert_eq!(g.reference(0.0), [0.0, 0.0, 0.0, 0.0]);
+        assert!((g.reference(80.0)[0] - 1.0).abs() < 1e-9);
+        check_derivatives(g);
+        // The fourth derivative obeys (s + lambda)^4 y = lambda^4 z*, checked by differencing y'''.
+        let (l, t, h) = (0.45, 3.0, 1e-5);
+        let r = g.reference(t);
+        let y4 = (g.reference(t + h)[3] - g.reference(t - h)[3]) / (2.0 * h);
+        let lhs =
+            y4 + 4.0 * l * r[3] + 6.0 * l * l * r[2] + 4.0 * l.powi(3) * r[1] + l.powi(4) * r[0];
+        assert!((lhs - l.powi(4)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn second_order_in_all_damping_regimes() {
+        for zeta in [0.5, 1.0, 1.7] {
+            let g = CommandGenerator::SecondOrder {
+                zeta,
+                omega: 0.8,
+                initial_depth: 2.0,
+                target_depth: -1.0,
+            };
+            let r0 = g.reference(0.0);
+            assert!((r0[0] - 2.0).abs() < 1e-12 && r0[1].abs() < 1e-12);
+            assert!((g.reference(60.0)[0] + 1.0).abs() < 1e-6);
+            check_derivatives(g);
+        }
+    }
+
+    #[test]
+    fn rejects_non_positive_parameters() {
+        let g = CommandGenerator::FourthOrder {
+            lambda: 0.0,
+            initial_depth: 0.0,
+            target_depth: 1.0,
+        };
+        assert!(g.validate().is_err());
+        let g = CommandGenerator::SecondOrder {
+            zeta: -1.0,
+            omega: 1.0,
+            initial_depth: 0.0,
+            target_depth: 1.0,
+        };
+        assert!(g.validate().is_err());
+    }
+}

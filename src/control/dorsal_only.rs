@@ -1,0 +1,296 @@
+//! The dorsal-fin-only sliding-mode controller for the non-minimum-phase vehicle,
+//! Eq. (44)-(57).
+//!
+//! The output `z_a = C~ x` (Eq. 44) has no unstable zero. Its Lie derivatives along
+//! the nominal drift `f(x) = A x + g(x)` (Eq. 47-49), `xi_1 = C~x`, `xi_2 = L_f xi_1`,
+//! `xi_3 = L_f² xi_1`, and `a*(x) = L_f³ xi_1`, `b*(x) = L_b L_f² xi_1` (Eq. 50) are exact:
+//! they come from nested forward-mode dual numbers through the full nonlinear model,
+//! crossflow and restoring terms included. The surface is Eq. (52) and the law Eq. (56).
+
+use crate::analysis::LinearAnalysis;
+use crate::math::dual::{seed, Dual, Scalar};
+use crate::vehicle::VehicleModel;
+
+/// The switching function of Eq. (56).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Switching {
+    /// `sgn(S)` as derived.
+    Sign,
+    /// `sat(S / epsilon)`, the boundary layer the paper's simulations use.
+    Saturation {
+        /// Boundary-layer width epsilon > 0 (units of S, m/s²).
+        epsilon: f64,
+    },
+}
+
+impl Switching {
+    fn apply(&self, s: f64) -> f64 {
+        match *self {
+            Self::Sign => {
+                if s > 0.0 {
+                    1.0
+                } else if s < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
+            Self::Saturation { epsilon } => (s / epsilon).clamp(-1.0, 1.0),
+        }
+    }
+}
+
+/// Gains and options of the dorsal-only law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DorsalOnlyGains {
+    /// `[lambda_0, lambda_1, lambda_2]` of Pi(s) = s³ + lambda_2 s² + lambda_1 s + lambda_0 (Eq. 54).
+    pub lambda: [f64; 3],
+    /// k_1 [1/s], the linear reaching gain of Eq. (56).
+    pub k1: f64,
+    /// k_2 [m/s³], the switching gain of Eq. (56).
+    pub k2: f64,
+    /// sgn or sat.
+    pub switching: Switching,
+    /// Optional camber limit |δ| <= limit [m].
+    pub camber_limit: Option<f64>,
+    /// The run stops if |b*(x)| falls below this fraction of |b*(0)|.
+    pub min_b_star_fraction: f64,
+}
+
+impl Default for DorsalOnlyGains {
+    /// The paper's Fig. 3 settings.
+    fn default() -> Self {
+        Self {
+            lambda: [20.0, 64.0, 17.0],
+            k1: 1.0,
+            k2: 0.0101,
+            switching: Switching::Saturation { epsilon: 0.01 },
+            camber_limit: None,
+            min_b_star_fraction: 1e-3,
+        }
+    }
+}
+
+/// Why a controller could not be built or evaluated.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// Pi(s) of Eq. (54) is not Hurwitz.
+    #[error("Pi(s) = s^3 + {l2} s^2 + {l1} s + {l0} is not Hurwitz (need all lambda > 0 and lambda_2 lambda_1 > lambda_0)")]
+    NotHurwitz {
+        /// lambda_0.
+        l0: f64,
+        /// lambda_1.
+        l1: f64,
+        /// lambda_2.
+        l2: f64,
+    },
+    /// A gain is negative or not finite.
+    #[error("{name} must be {requirement}, got {value}")]
+    BadGain {
+        /// The gain's name.
+        name: &'static str,
+        /// What it must be.
+        requirement: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// b*(x) too small to invert.
+    #[error(
+        "|b*(x)| = {b_star:.3e} fell below {threshold:.3e}: the law of Eq. (56) cannot be inverted"
+    )]
+    BStarTooSmall {
+        /// b*(x).
+        b_star: f64,
+        /// The threshold.
+        threshold: f64,
+    },
+}
+
+/// The Lie-derivative terms of Eq. (49)-(50) at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LieTerms {
+    /// `[xi_1, xi_2, xi_3]` = `[z_a, z_a', z_a'']` of the design model.
+    pub xi: [f64; 3],
+    /// a*(x) = L_f³ (C~x).
+    pub a_star: f64,
+    /// b*(x) = L_b L_f² (C~x).
+    pub b_star: f64,
+    /// psi_u(x) = L_b L_f (C~x), neglected by the design (Eq. 51).
+    pub psi_u: f64,
+}
+
+/// One evaluation of the law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DorsalOutput {
+    /// Camber applied [m] (after the optional limit).
+    pub delta: f64,
+    /// Camber the law asked for [m].
+    pub delta_unlimited: f64,
+    /// Sliding variable S of Eq. (52).
+    pub s: f64,
+    /// The Lie terms used.
+    pub lie: LieTerms,
+}
+
+/// The controller of Eq. (56) built on a nominal model.
+#[derive(Clone, Debug)]
+pub struct DorsalOnlyController {
+    model: VehicleModel,
+    c_tilde: [f64; 4],
+    b: [f64; 4],
+    gains: DorsalOnlyGains,
+    b_star_threshold: f64,
+}
+
+impl DorsalOnlyController {
+    /// Builds the law from the nominal model and its linear analysis; refuses a
+    /// non-Hurwitz Pi(s), epsilon <= 0, or negative gains.
+    pub fn new(
+        model: VehicleModel,
+        analysis: &LinearAnalysis,
+        gains: DorsalOnlyGains,
+    ) -> Result<Self, ControlError> {
+        let [l0, l1, l2] = gains.lambda;
+        let finite = gains.lambda.iter().all(|v| v.is_finite());
+        if !(finite && l0 > 0.0 && l1 > 0.0 && l2 > 0.0 && l2 * l1 > l0) {
+            return Err(ControlError::NotHurwitz { l0, l1, l2 });
+        }
+        for (name, value) in [("k1", gains.k1), ("k2", gains.k2)] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(ControlError::BadGain {
+                    name,
+                    requirement: "non-negative and finite",
+                    value,
+                });
+            }
+        }
+        if let Switching::Saturation { epsilon } = gains.switching {
+            if !(epsilon > 0.0 && epsilon.is_finite()) {
+                return Err(ControlError::BadGain {
+                    name: "epsilon",
+                    requirement: "positive",
+                    value: epsilon,
+                });
+            }
+        }
+        if let Some(limit) = gains.camber_limit {
+            if !(limit > 0.0) {
+                return Err(ControlError::BadGain {
+                    name: "camber_limit",
+                    requirement: "positive",
+                    value: limit,
+                });
+            }
+        }
+        if !(gains.min_b_star_fraction >= 0.0 && gains.min_b_star_fraction < 1.0) {
+            return Err(ControlError::BadGain {
+                name: "min_b_star_fraction",
+                requirement: "in [0, 1)",
+                value: gains.min_b_star_fraction,
+            });
+        }
+        let mut ctrl = Self {
+            model,
+            c_tilde: analysis.c_tilde.into(),
+            b: analysis.b.into(),
+            gains,
+            b_star_threshold: 0.0,
+        };
+        ctrl.b_star_threshold = gains.min_b_star_fraction * ctrl.lie_terms([0.0; 4]).b_star.abs();
+        Ok(ctrl)
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &DorsalOnlyGains {
+        &self.gains
+    }
+
+    /// C~ in state order (z, w, q, theta).
+    pub fn c_tilde(&self) -> [f64; 4] {
+        self.c_tilde
+    }
+
+    /// `z_a = C~ x`.
+    pub fn output(&self, x: &[f64; 4]) -> f64 {
+        dot(&self.c_tilde, x)
+    }
+
+    /// xi_3 = L_f² (C~x) at a point of any scalar type: `C~ J_f(x) f(x)` as a directional derivative.
+    fn xi3<T: Scalar>(&self, x: [T; 4]) -> T {
+        let f = self.model.drift(x);
+        let fd = self.model.drift(seed(x, f));
+        dot_dual(&self.c_tilde, &fd).eps
+    }
+
+    /// xi_2 = L_f (C~x) = C~ f(x).
+    pub fn xi2(&self, x: [f64; 4]) -> f64 {
+        dot(&self.c_tilde, &self.model.drift(x))
+    }
+
+    /// All Lie terms at `x`, exact to round-off.
+    pub fn lie_terms(&self, x: [f64; 4]) -> LieTerms {
+        let f = self.model.drift(x);
+        let along_f = self.xi3::<Dual<f64>>(seed(x, f));
+        let along_b = self.xi3::<Dual<f64>>(seed(x, self.b));
+        let psi_u = dot_dual(&self.c_tilde, &self.model.drift(seed(x, self.b))).eps;
+        LieTerms {
+            xi: [dot(&self.c_tilde, &x), dot(&self.c_tilde, &f), along_f.re],
+            a_star: along_f.eps,
+            b_star: along_b.eps,
+            psi_u,
+        }
+    }
+
+    /// The camber of Eq. (56) at state `x`, integral `∫ (xi_1 - y_r) dt`, and
+    /// reference `[y_r, y_r', y_r'', y_r''']`.
+    pub fn camber(
+        &self,
+        x: &[f64; 4],
+        integral: f64,
+        reference: &[f64; 4],
+    ) -> Result<DorsalOutput, ControlError> {
+        let lie = self.lie_terms(*x);
+        if !(lie.b_star.abs() > self.b_star_threshold) {
+            return Err(ControlError::BStarTooSmall {
+                b_star: lie.b_star,
+                threshold: self.b_star_threshold,
+            });
+        }
+        let [l0, l1, l2] = self.gains.lambda;
+        let e = [
+            lie.xi[0] - reference[0],
+            lie.xi[1] - reference[1],
+            lie.xi[2] - reference[2],
+        ];
+        let s = e[2] + l2 * e[1] + l1 * e[0] + l0 * integral;
+        let v = -lie.a_star + reference[3]
+            - l2 * e[2]
+            - l1 * e[1]
+            - l0 * e[0]
+            - self.gains.k1 * s
+            - self.gains.k2 * self.gains.switching.apply(s);
+        let delta_unlimited = v / lie.b_star;
+        let delta = match self.gains.camber_limit {
+            Some(limit) => delta_unlimited.clamp(-limit, limit),
+            None => delta_unlimited,
+        };
+        Ok(DorsalOutput {
+            delta,
+            delta_unlimited,
+            s,
+            lie,
+        })
+    }
+}
+
+fn dot(c: &[f64; 4], x: &[f64; 4]) -> f64 {
+    c.iter().zip(x).map(|(a, b)| a * b).sum()
+}
+
+fn dot_dual<T: Scalar>(c: &[f64; 4], x: &[T; 4]) -> T {
+    let mut acc = T::cst(0.0);
+    for (ci, xi) in c.iter().zip(x) {
+        acc += *xi * *ci;
+    }
+    acc
+}

@@ -1,0 +1,295 @@
+//! The `diveplane` command line: `analyze`, `run`, `paper`, `calibrate`.
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use diveplane::analysis::{analyze, LinearAnalysis};
+use diveplane::output::{self, report};
+use diveplane::scenario::Scenario;
+use diveplane::vehicle::{VehicleModel, VehicleParams, STATE_NAMES};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "diveplane",
+    version,
+    about = "Dive-plane simulation and fin control (Singh & Bandyopadhyay 1999)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Linear analysis of a vehicle (Eq. 40-43): A, b, poles, zeros, mu1, mu2, k_p, C~.
+    Analyze {
+        /// Vehicle file.
+        vehicle: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Simulate one scenario into a folder (timeseries.csv, summary.json, figure.png/svg).
+    Run {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run every paper scenario and write report.md.
+    Paper {
+        /// Output folder.
+        #[arg(long, default_value = "results/paper")]
+        out: PathBuf,
+        /// Folder of scenario files.
+        #[arg(long, default_value = "scenarios/paper")]
+        scenarios: PathBuf,
+    },
+    /// Print the camber_ref [m] that makes a scenario's peak camber equal a target.
+    Calibrate {
+        /// Scenario file (normally scenarios/paper/fig3_nominal.toml).
+        scenario: PathBuf,
+        /// Target peak camber [mm] (the paper's delta_m = 26.3 mm for Fig. 3).
+        #[arg(long, default_value_t = 26.3)]
+        target_camber_mm: f64,
+    },
+}
+
+fn main() -> ExitCode {
+    match dispatch(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Analyze { vehicle, json } => cmd_analyze(&vehicle, json),
+        Command::Run { scenario, out } => cmd_run(&scenario, &out),
+        Command::Paper { out, scenarios } => cmd_paper(&scenarios, &out),
+        Command::Calibrate {
+            scenario,
+            target_camber_mm,
+        } => cmd_calibrate(&scenario, target_camber_mm),
+    }
+}
+
+fn load_analysis(vehicle: &Path) -> Result<LinearAnalysis> {
+    let params = VehicleParams::load(vehicle)?;
+    analyze(&VehicleModel::new(&params))
+        .with_context(|| format!("{}: linear analysis", vehicle.display()))
+}
+
+fn analysis_json(r: &LinearAnalysis) -> serde_json::Value {
+    let pairs = |v: &[nalgebra::Complex<f64>]| v.iter().map(|c| [c.re, c.im]).collect::<Vec<_>>();
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|i| (0..4).map(|j| r.a[(i, j)]).collect())
+        .collect();
+    let c_tilde: serde_json::Map<String, serde_json::Value> = STATE_NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.to_string(), json!(r.c_tilde[i])))
+        .collect();
+    json!({
+        "state_order": STATE_NAMES,
+        "a": rows,
+        "b": r.b.as_slice(),
+        "poles": pairs(&r.poles),
+        "zeros": pairs(&r.zeros),
+        "numerator": r.numerator,
+        "denominator": r.denominator,
+        "mu1": r.mu1,
+        "mu2": r.mu2,
+        "k_p": r.k_p,
+        "c_tilde": c_tilde,
+    })
+}
+
+fn cmd_analyze(vehicle: &Path, as_json: bool) -> Result<()> {
+    let r = load_analysis(vehicle)?;
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&analysis_json(&r))?);
+        return Ok(());
+    }
+    println!("vehicle: {}", vehicle.display());
+    println!("state order: (z, w, q, theta)");
+    println!("A =");
+    for i in 0..4 {
+        println!(
+            "  [{}]",
+            (0..4)
+                .map(|j| format!("{:>12.6}", r.a[(i, j)]))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    println!(
+        "b = [{}]  (per m of camber)",
+        r.b.iter()
+            .map(|v| format!("{v:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let fmt = |v: &[nalgebra::Complex<f64>]| {
+        v.iter()
+            .map(|c| format!("{:.5}{:+.5}i", c.re, c.im))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!("poles of A: {}", fmt(&r.poles));
+    println!("zeros of z/delta: {}", fmt(&r.zeros));
+    println!("mu1 = {:.5} rad/s (paper {})", r.mu1, report::PAPER_MU1);
+    println!("mu2 = {:.5} rad/s (paper {})", r.mu2, report::PAPER_MU2);
+    println!("k_p = {:.6} m/s^2 per m of camber", r.k_p);
+    println!(
+        "C~ (z, w, q, theta) = [{}]",
+        r.c_tilde
+            .iter()
+            .map(|v| format!("{v:.6e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let p = report::PAPER_C_TILDE_WQTZ;
+    println!(
+        "paper C~ / 1.009 (z, w, q, theta) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]",
+        p[3] / 1.009,
+        p[0] / 1.009,
+        p[1] / 1.009,
+        p[2] / 1.009
+    );
+    Ok(())
+}
+
+fn run_into(scenario: &Scenario, out: &Path) -> Result<diveplane::scenario::RunResult> {
+    match scenario.run() {
+        Ok(result) => {
+            output::write_run(scenario, &result, out).map_err(anyhow::Error::msg)?;
+            Ok(result)
+        }
+        Err(failure) => {
+            let target = scenario.closed_loop.command.target_depth();
+            let partial = out.join("timeseries.partial.csv");
+            if let Ok(csv) = output::timeseries::to_csv(&failure.partial, target) {
+                let _ = output::write_atomic(&partial, &csv);
+            }
+            bail!(
+                "{}: {} (samples up to the failure are in {})",
+                scenario.path.display(),
+                failure.error,
+                partial.display()
+            )
+        }
+    }
+}
+
+fn cmd_run(path: &Path, out: &Path) -> Result<()> {
+    let scenario = Scenario::load(path)?;
+    let result = run_into(&scenario, out)?;
+    println!("{}", serde_json::to_string_pretty(&result.summary)?);
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+const REPORT_NOTES: &str = r#"## Notes
+
+- **Calibration.** One value is calibrated: `camber.camber_ref` in `vehicles/paper.toml`, the camber whose
+  nondimensional value is 1, chosen so that the nominal Fig. 3 run peaks at the paper's delta_m = 26.3 mm
+  (`diveplane calibrate scenarios/paper/fig3_nominal.toml`). Camber enters the loop only through Z_delta
+  delta, and Eq. (56) divides by b* which is proportional to Z_delta, so every camber history scales exactly
+  with camber_ref and nothing else in the runs depends on it. Everything else is from the Appendix or
+  inferred from the printed zeros and C~ (see the vehicle file).
+- **Pitch units.** The paper prints a maximum pitch of "0.03 deg" for Fig. 3, while the Fig. 3 pitch axis
+  runs to -0.03: the value is most likely radians. Both units are reported; the model is not distorted to
+  match 0.03 deg.
+- **+-25 %.** Z_w, Z_q, M_w, M_q, Z_delta and C_D of the plant are scaled; added mass, inertia and
+  hydrostatics are kept, so b changes by exactly 25 % as the paper says. The controller keeps the nominal model.
+- **Waves.** The Section C amplitudes are read as SI (N, N m, m/s), applied beside Z_delta delta in Eq. (1).
+"#;
+
+fn cmd_paper(dir: &Path, out: &Path) -> Result<()> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list scenarios", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        bail!("{}: no scenario files", dir.display());
+    }
+    let order = [
+        "fig3_nominal",
+        "fig3_slow",
+        "fig4_large",
+        "fig5_plus25",
+        "fig5_minus25",
+        "fig6_waves",
+    ];
+    files.sort_by_key(|p| {
+        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        (
+            order.iter().position(|o| *o == stem).unwrap_or(order.len()),
+            stem.to_string(),
+        )
+    });
+    let mut entries = Vec::new();
+    let mut analysis = None;
+    let mut failures = 0;
+    for path in &files {
+        let scenario = Scenario::load(path)?;
+        let name = scenario.file.name.clone();
+        eprintln!("running {name} ...");
+        let outcome = run_into(&scenario, &out.join(&name))
+            .map(|r| r.summary)
+            .map_err(|e| format!("{e:#}"));
+        if let Err(e) = &outcome {
+            eprintln!("error: {e}");
+            failures += 1;
+        }
+        analysis.get_or_insert_with(|| scenario.analysis.clone());
+        entries.push(report::ReportEntry {
+            name,
+            description: scenario.file.description.clone().unwrap_or_default(),
+            outcome,
+            paper: scenario.file.paper.clone(),
+        });
+    }
+    let analysis = analysis.expect("at least one scenario");
+    let text = report::render(&analysis, &entries, REPORT_NOTES);
+    let report_path = out.join("report.md");
+    output::write_atomic(&report_path, text.as_bytes())
+        .with_context(|| report_path.display().to_string())?;
+    println!("{}", report_path.display());
+    if failures > 0 {
+        bail!(
+            "{failures} scenario(s) failed; see {}",
+            report_path.display()
+        );
+    }
+    Ok(())
+}
+
+fn cmd_calibrate(path: &Path, target_mm: f64) -> Result<()> {
+    if !(target_mm > 0.0 && target_mm.is_finite()) {
+        bail!("--target-camber-mm must be positive, got {target_mm}");
+    }
+    let scenario = Scenario::load(path)?;
+    let result = scenario
+        .run()
+        .map_err(|f| anyhow::anyhow!("{}: {}", path.display(), f.error))?;
+    let current = scenario.nominal.camber.camber_ref.value;
+    let peak_mm = result.summary.max_camber_mm;
+    let calibrated = current * target_mm / peak_mm;
+    println!("peak camber with camber_ref = {current} m: {peak_mm:.6} mm");
+    println!("camber_ref for a {target_mm} mm peak: {calibrated:.6} m");
+    println!(
+        "implied Z_delta = {:.6} N per m of camber",
+        scenario.closed_loop.plant.z_delta * current / calibrated
+    );
+    Ok(())
+}

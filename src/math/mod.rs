@@ -1,0 +1,4 @@
+//! Numerical building blocks: dual numbers and polynomials.
+
+pub mod dual;
+pub mod poly;

@@ -1,0 +1,134 @@
+//! The metrics of `summary.json`, named as the paper names them:
+//! z_em (max depth error), xi_1m (max output error), delta_m (max camber), peak pitch,
+//! settling time, final depth and steady depth oscillation.
+
+use crate::sim::{Sample, StepStats};
+use serde::Serialize;
+
+/// Settling band as a fraction of |z*|.
+pub const SETTLING_BAND: f64 = 0.02;
+/// Window of the steady oscillation metric [s].
+pub const STEADY_WINDOW_S: f64 = 10.0;
+
+/// Metrics of one run (SI unless the key says otherwise).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// z_em = max |z - y_r| [m].
+    pub max_depth_error_m: f64,
+    /// xi_1m = max |z_a - y_r| [m].
+    pub max_output_error_m: f64,
+    /// delta_m = max |delta| [m].
+    pub max_camber_m: f64,
+    /// delta_m [mm].
+    pub max_camber_mm: f64,
+    /// max |theta| [deg].
+    pub max_pitch_deg: f64,
+    /// max |theta| [rad].
+    pub max_pitch_rad: f64,
+    /// First time after which |z - z*| stays within 2 % of |z*| [s]; null if it never does.
+    pub settling_time_s: Option<f64>,
+    /// z at the end [m].
+    pub final_depth_m: f64,
+    /// max z - min z over the last 10 s [m].
+    pub steady_depth_oscillation_pp_m: f64,
+    /// max |theta| over the last 10 s [deg].
+    pub steady_pitch_amplitude_deg: f64,
+    /// Target depth z* [m].
+    pub target_depth_m: f64,
+    /// Run duration [s].
+    pub duration_s: f64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Accepted steps.
+    pub steps_accepted: u64,
+    /// Rejected steps.
+    pub steps_rejected: u64,
+}
+
+fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
+    samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
+}
+
+impl Summary {
+    /// Computes the metrics from samples of a run towards `target_depth`.
+    pub fn from_samples(samples: &[Sample], target_depth: f64, stats: StepStats) -> Self {
+        let last = samples.last().copied().unwrap_or_default();
+        let band = SETTLING_BAND * target_depth.abs();
+        let settling_time_s = match samples
+            .iter()
+            .rposition(|s| (s.z - target_depth).abs() > band)
+        {
+            None => Some(samples.first().map_or(0.0, |s| s.t)),
+            Some(i) if i + 1 < samples.len() => Some(samples[i + 1].t),
+            Some(_) => None,
+        };
+        let tail: Vec<&Sample> = samples
+            .iter()
+            .filter(|s| s.t >= last.t - STEADY_WINDOW_S)
+            .collect();
+        let (lo, hi) = tail
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s.z), hi.max(s.z))
+            });
+        let max_pitch_rad = max_abs(samples, |s| s.theta);
+        let max_camber_m = max_abs(samples, |s| s.delta);
+        Self {
+            max_depth_error_m: max_abs(samples, |s| s.z - s.y_r),
+            max_output_error_m: max_abs(samples, |s| s.z_a - s.y_r),
+            max_camber_m,
+            max_camber_mm: max_camber_m * 1e3,
+            max_pitch_deg: max_pitch_rad.to_degrees(),
+            max_pitch_rad,
+            settling_time_s,
+            final_depth_m: last.z,
+            steady_depth_oscillation_pp_m: if tail.is_empty() { 0.0 } else { hi - lo },
+            steady_pitch_amplitude_deg: tail
+                .iter()
+                .map(|s| s.theta.abs())
+                .fold(0.0, f64::max)
+                .to_degrees(),
+            target_depth_m: target_depth,
+            duration_s: last.t,
+            rhs_evals: stats.rhs_evals,
+            steps_accepted: stats.accepted,
+            steps_rejected: stats.rejected,
+        }
+    }
+
+    /// Names of the physical metrics, in report order.
+    pub fn metric_names() -> [&'static str; 9] {
+        [
+            "max_depth_error_m",
+            "max_output_error_m",
+            "max_camber_m",
+            "max_pitch_deg",
+            "max_pitch_rad",
+            "settling_time_s",
+            "final_depth_m",
+            "steady_depth_oscillation_pp_m",
+            "steady_pitch_amplitude_deg",
+        ]
+    }
+
+    /// `(key, value)` pairs of the physical metrics, in report order.
+    pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
+        vec![
+            ("max_depth_error_m", Some(self.max_depth_error_m)),
+            ("max_output_error_m", Some(self.max_output_error_m)),
+            ("max_camber_m", Some(self.max_camber_m)),
+            ("max_pitch_deg", Some(self.max_pitch_deg)),
+            ("max_pitch_rad", Some(self.max_pitch_rad)),
+            ("settling_time_s", self.settling_time_s),
+            ("final_depth_m", Some(self.final_depth_m)),
+            (
+                "steady_depth_oscillation_pp_m",
+                Some(self.steady_depth_oscillation_pp_m),
+            ),
+            (
+                "steady_pitch_amplitude_deg",
+                Some(self.steady_pitch_amplitude_deg),
+            ),
+        ]
+    }
+}

@@ -1,0 +1,159 @@
+//! The integration loop: steps a system to the end time, samples it on a grid
+//! that does not depend on the step size (Hermite interpolation inside steps),
+//! and stops with the time and state when the state stops being finite or leaves
+//! the model's validity range.
+
+use super::integrator::{hermite, OdeSystem, StepError, StepStats, Stepper};
+use nalgebra::SVector;
+
+/// A run that could not be completed. Every variant gives the time and the state.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state became non-finite or left the model's range.
+    #[error("diverged at t = {t:.6} s: {reason}; state {state}")]
+    Diverged {
+        /// Time [s].
+        t: f64,
+        /// Named state values.
+        state: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// The system (e.g. the controller) could not be evaluated.
+    #[error("stopped at t = {t:.6} s: {message}; state {state}")]
+    Fault {
+        /// Time [s].
+        t: f64,
+        /// Named state values.
+        state: String,
+        /// The fault.
+        message: String,
+    },
+    /// The adaptive stepper could not meet its tolerance.
+    #[error("step size {h:.3e} s fell below the minimum at t = {t:.6} s; state {state}")]
+    StepSizeTooSmall {
+        /// Time [s].
+        t: f64,
+        /// Step [s].
+        h: f64,
+        /// Named state values.
+        state: String,
+    },
+    /// Settings that cannot run.
+    #[error("invalid simulation settings: {0}")]
+    Settings(String),
+}
+
+impl SimError {
+    /// True for a run that diverged (as opposed to one that faulted).
+    pub fn is_divergence(&self) -> bool {
+        matches!(self, Self::Diverged { .. } | Self::StepSizeTooSmall { .. })
+    }
+}
+
+/// Formats a state with its names, e.g. `[z=1.0, w=0.2]`.
+pub fn format_state<const N: usize>(names: &[&str; N], x: &SVector<f64, N>) -> String {
+    let parts: Vec<String> = names
+        .iter()
+        .zip(x.iter())
+        .map(|(n, v)| format!("{n}={v:.6e}"))
+        .collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// What the loop needs to know about a system beyond its right-hand side.
+pub trait Monitored<const N: usize>: OdeSystem<N> {
+    /// State names, for messages.
+    fn state_names(&self) -> &[&'static str; N];
+    /// `Some(reason)` when the state has left the model's validity range.
+    fn out_of_range(&self, x: &SVector<f64, N>) -> Option<String>;
+}
+
+/// Output sampling: every `dt` seconds from 0 to `t_end`, both included.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampling {
+    /// End time [s].
+    pub t_end: f64,
+    /// Sample interval [s].
+    pub dt: f64,
+}
+
+impl Sampling {
+    /// Number of samples.
+    pub fn count(&self) -> usize {
+        (self.t_end / self.dt + 1e-9).floor() as usize + 1
+    }
+    /// Time of sample `k` (computed, never accumulated).
+    pub fn time(&self, k: usize) -> f64 {
+        (k as f64 * self.dt).min(self.t_end)
+    }
+}
+
+/// Integrates `sys` from `x0` at t = 0 to `sampling.t_end`, calling `observe(t, x)`
+/// at every sample time. Returns the stepper's counters.
+pub fn integrate<S, St, const N: usize>(
+    sys: &S,
+    stepper: &mut St,
+    x0: SVector<f64, N>,
+    sampling: Sampling,
+    mut observe: impl FnMut(f64, &SVector<f64, N>) -> Result<(), S::Fault>,
+) -> Result<StepStats, SimError>
+where
+    S: Monitored<N>,
+    St: Stepper<N>,
+{
+    if !(sampling.t_end > 0.0 && sampling.dt > 0.0 && sampling.t_end.is_finite()) {
+        return Err(SimError::Settings(format!(
+            "duration {} s and sample interval {} s must be positive",
+            sampling.t_end, sampling.dt
+        )));
+    }
+    let names = sys.state_names();
+    let fault = |t: f64, x: &SVector<f64, N>, f: S::Fault| SimError::Fault {
+        t,
+        state: format_state(names, x),
+        message: f.to_string(),
+    };
+    let (mut t, mut x) = (0.0, x0);
+    let mut f = sys.rhs(t, &x).map_err(|e| fault(t, &x, e))?;
+    stepper.count_eval();
+    observe(t, &x).map_err(|e| fault(t, &x, e))?;
+    let n_samples = sampling.count();
+    let mut next = 1;
+    while t < sampling.t_end {
+        let step = stepper
+            .step(sys, t, &x, &f, sampling.t_end)
+            .map_err(|e| match e {
+                StepError::Fault { t: tf, fault: fl } => fault(tf, &x, fl),
+                StepError::StepSizeTooSmall { t, h } => SimError::StepSizeTooSmall {
+                    t,
+                    h,
+                    state: format_state(names, &x),
+                },
+            })?;
+        let bad = if step.x.iter().all(|v| v.is_finite()) {
+            sys.out_of_range(&step.x)
+        } else {
+            Some("state is not finite".to_string())
+        };
+        if let Some(reason) = bad {
+            return Err(SimError::Diverged {
+                t: step.t,
+                state: format_state(names, &step.x),
+                reason,
+            });
+        }
+        while next < n_samples && sampling.time(next) <= step.t {
+            let ts = sampling.time(next);
+            let xs = if ts == step.t {
+                step.x
+            } else {
+                hermite(t, &x, &f, &step, ts)
+            };
+            observe(ts, &xs).map_err(|e| fault(ts, &xs, e))?;
+            next += 1;
+        }
+        (t, x, f) = (step.t, step.x, step.f);
+    }
+    Ok(stepper.stats())
+}

@@ -1,0 +1,199 @@
+//! Crossflow drag integrals of Eq. (1):
+//! `∫ b(x) u|u| dx` and `∫ x b(x) u|u| dx` with `u = w - x q`, tail to nose.
+//!
+//! The breadth `b(x)` is piecewise linear between stations, so on every piece where
+//! `u` keeps its sign the integrand is a polynomial of degree at most 4. Splitting
+//! each piece at the root `x = w/q` and using 3-point Gauss-Legendre (exact to
+//! degree 5) makes the integral exact up to round-off, and differentiable through
+//! dual numbers (the moving split point contributes nothing: the integrand and its
+//! first derivative vanish there).
+
+use crate::math::dual::Scalar;
+
+/// Gauss-Legendre nodes and weights on [-1, 1], 3 points.
+const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// A breadth profile `b(x)` [m] along the body axis `x` [m] (positive towards the nose).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BreadthProfile {
+    /// Stations `(x, b)`, sorted by strictly increasing `x`, at least two.
+    stations: Vec<(f64, f64)>,
+}
+
+/// Why a breadth profile was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ProfileError {
+    /// Fewer than two stations.
+    #[error("a breadth profile needs at least two stations, got {0}")]
+    TooFewStations(usize),
+    /// Stations not strictly increasing in x.
+    #[error("station x values must increase strictly (station {0})")]
+    NotIncreasing(usize),
+    /// A negative or non-finite breadth or position.
+    #[error("station {0} has a negative or non-finite value")]
+    BadValue(usize),
+}
+
+impl BreadthProfile {
+    /// A profile from `(x [m], b [m])` stations, tail first.
+    pub fn from_stations(stations: Vec<(f64, f64)>) -> Result<Self, ProfileError> {
+        if stations.len() < 2 {
+            return Err(ProfileError::TooFewStations(stations.len()));
+        }
+        for (i, &(x, b)) in stations.iter().enumerate() {
+            if !x.is_finite() || !b.is_finite() || b < 0.0 {
+                return Err(ProfileError::BadValue(i));
+            }
+            if i > 0 && x <= stations[i - 1].0 {
+                return Err(ProfileError::NotIncreasing(i));
+            }
+        }
+        Ok(Self { stations })
+    }
+
+    /// A constant breadth `b` from `x_tail` to `x_nose`.
+    pub fn constant(breadth: f64, x_tail: f64, x_nose: f64) -> Result<Self, ProfileError> {
+        Self::from_stations(vec![(x_tail, breadth), (x_nose, breadth)])
+    }
+
+    /// The stations `(x, b)`.
+    pub fn stations(&self) -> &[(f64, f64)] {
+        &self.stations
+    }
+
+    /// Linear interpolation of the breadth [m] at `x` (zero outside the body).
+    pub fn breadth_at(&self, x: f64) -> f64 {
+        let s = &self.stations;
+        if x < s[0].0 || x > s[s.len() - 1].0 {
+            return 0.0;
+        }
+        let i = s.partition_point(|p| p.0 <= x).clamp(1, s.len() - 1);
+        let (xa, ba) = s[i - 1];
+        let (xb, bb) = s[i];
+        ba + (bb - ba) * (x - xa) / (xb - xa)
+    }
+
+    /// `(∫ b u|u| dx, ∫ x b u|u| dx)` [m^4/s^2, m^5/s^2] for heave velocity `w` [m/s]
+    /// and pitch rate `q` [rad/s].
+    pub fn integrals<T: Scalar>(&self, w: T, q: T) -> (T, T) {
+        let mut force = T::cst(0.0);
+        let mut moment = T::cst(0.0);
+        let root = if q.value() != 0.0 { Some(w / q) } else { None };
+        for seg in self.stations.windows(2) {
+            let (xa, ba) = seg[0];
+            let (xb, bb) = seg[1];
+            let slope = (bb - ba) / (xb - xa);
+            let lo = T::cst(xa);
+            let hi = T::cst(xb);
+            match root {
+                Some(r) if r.value() > xa && r.value() < xb => {
+                    piece(w, q, lo, r, xa, ba, slope, &mut force, &mut moment);
+                    piece(w, q, r, hi, xa, ba, slope, &mut force, &mut moment);
+                }
+                _ => piece(w, q, lo, hi, xa, ba, slope, &mut force, &mut moment),
+            }
+        }
+        (force, moment)
+    }
+}
+
+/// Adds the integrals over `[lo, hi]`, on which `u = w - x q` keeps one sign.
+#[allow(clippy::too_many_arguments)]
+fn piece<T: Scalar>(
+    w: T,
+    q: T,
+    lo: T,
+    hi: T,
+    xa: f64,
+    ba: f64,
+    slope: f64,
+    force: &mut T,
+    moment: &mut T,
+) {
+    let half = (hi - lo) * 0.5;
+    let mid = (hi + lo) * 0.5;
+    let sign = if (w - mid * q).value() < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    for &(node, weight) in &GAUSS3 {
+        let x = mid + half * node;
+        let b = (x + (-xa)) * slope + ba;
+        let u = w - x * q;
+        let term = b * u * u * (sign * weight) * half;
+        *force += term;
+        *moment += x * term;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Composite Simpson over a fine grid: the brute-force reference.
+    fn simpson(profile: &BreadthProfile, w: f64, q: f64, n: usize) -> (f64, f64) {
+        let s = profile.stations();
+        let (a, b) = (s[0].0, s[s.len() - 1].0);
+        let h = (b - a) / n as f64;
+        let (mut f, mut m) = (0.0, 0.0);
+        for i in 0..=n {
+            let x = a + i as f64 * h;
+            let c = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let u = w - x * q;
+            let v = profile.breadth_at(x) * u * u.abs();
+            f += c * v;
+            m += c * x * v;
+        }
+        (f * h / 3.0, m * h / 3.0)
+    }
+
+    #[test]
+    fn constant_breadth_without_pitch_rate_is_closed_form() {
+        let p = BreadthProfile::constant(0.1, -0.6, 0.6).unwrap();
+        let (f, m) = p.integrals(0.5_f64, 0.0);
+        assert!((f - 0.1 * 1.2 * 0.25).abs() < 1e-15);
+        assert!(m.abs() < 1e-15);
+    }
+
+    #[test]
+    fn table_profile_matches_fine_quadrature_with_sign_change() {
+        let p = BreadthProfile::from_stations(vec![
+            (-0.64, 0.0),
+            (-0.4, 0.06),
+            (0.3, 0.1),
+            (0.55, 0.08),
+            (0.64, 0.0),
+        ])
+        .unwrap();
+        for &(w, q) in &[
+            (0.1, 0.5),
+            (-0.2, 0.9),
+            (0.05, -0.3),
+            (0.3, 0.01),
+            (0.0, 1.0),
+        ] {
+            let (f, m) = p.integrals(w, q);
+            let (fr, mr) = simpson(&p, w, q, 400_000);
+            assert!((f - fr).abs() < 1e-10, "force {f} vs {fr}");
+            assert!((m - mr).abs() < 1e-10, "moment {m} vs {mr}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_profiles() {
+        assert!(BreadthProfile::from_stations(vec![(0.0, 1.0)]).is_err());
+        assert!(BreadthProfile::from_stations(vec![(0.0, 1.0), (0.0, 1.0)]).is_err());
+        assert!(BreadthProfile::from_stations(vec![(0.0, -1.0), (1.0, 1.0)]).is_err());
+    }
+}

@@ -1,0 +1,216 @@
+//! The nonlinear dive-plane model, Eq. (1) written as Eq. (5)-(6), in SI units
+//! and dimensional time.
+//!
+//! State `x = (z, w, q, theta)`: depth [m, positive down], heave velocity [m/s,
+//! positive down], pitch rate [rad/s, positive nose up], pitch angle [rad].
+//!
+//! ```text
+//! (m - Z_wdot) w' - (Z_qdot + m x_G) q' = Z_w w + (Z_q + m U) q + m z_G q²
+//!                                          - ½ρC_D ∫ b u|u| dx + Z_δ δ + f_p + f_d
+//! -(M_wdot + m x_G) w' + (I_y - M_qdot) q' = M_w w + (M_q - m x_G U) q - m z_G w q
+//!                                          + ½ρC_D ∫ x b u|u| dx
+//!                                          - W (x_GB cos θ + z_GB sin θ) + M_δ δ + m_p + m_d
+//! z' = -U sin θ + w cos θ + z'_f,   θ' = q,   u = w - x q
+//! ```
+//! The centre of buoyancy is at the origin (the geometric centre), so x_G = x_GB
+//! and z_G = z_GB.
+
+use super::crossflow::BreadthProfile;
+use super::params::VehicleParams;
+use crate::math::dual::Scalar;
+use nalgebra::{Matrix4, Matrix4x3, Vector4};
+
+/// Index of each state in `x = (z, w, q, theta)`.
+pub mod idx {
+    /// Depth z [m].
+    pub const Z: usize = 0;
+    /// Heave velocity w [m/s].
+    pub const W: usize = 1;
+    /// Pitch rate q [rad/s].
+    pub const Q: usize = 2;
+    /// Pitch angle theta [rad].
+    pub const THETA: usize = 3;
+}
+
+/// State names in order, as used in outputs.
+pub const STATE_NAMES: [&str; 4] = ["z", "w", "q", "theta"];
+
+/// External forcing of the body, all in SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Forcing<T> {
+    /// Net heave force other than hydrodynamic reactions [N] (Z_δ δ + f_p + f_d).
+    pub heave: T,
+    /// Net pitch moment other than hydrodynamic reactions [N m] (M_δ δ + m_p + m_d).
+    pub pitch: T,
+    /// Vertical fluid velocity z'_f [m/s] in the depth kinematics.
+    pub zdot_fluid: T,
+}
+
+/// The dimensional dive-plane model built from a [`VehicleParams`].
+#[derive(Clone, Debug)]
+pub struct VehicleModel {
+    /// Forward speed U [m/s].
+    pub speed: f64,
+    /// Length L [m].
+    pub length: f64,
+    /// Mass m [kg].
+    pub mass: f64,
+    /// Weight W = m g [N] (neutrally buoyant).
+    pub weight: f64,
+    /// x_GB [m].
+    pub x_gb: f64,
+    /// z_GB [m].
+    pub z_gb: f64,
+    /// Camber force derivative Z_δ [N/m].
+    pub z_delta: f64,
+    /// Camber moment derivative M_δ [N m/m].
+    pub m_delta: f64,
+    /// Pitch limit theta_m [rad].
+    pub theta_max: f64,
+    z_w: f64,
+    z_q_net: f64,
+    m_w: f64,
+    m_q_net: f64,
+    mass_inv: [[f64; 2]; 2],
+    half_rho_cd: f64,
+    profile: BreadthProfile,
+}
+
+impl VehicleModel {
+    /// Converts validated nondimensional parameters to the SI model.
+    pub fn new(p: &VehicleParams) -> Self {
+        let l = p.reference.length.value;
+        let u = p.reference.speed.value;
+        let rho = p.reference.density.value;
+        let g = p.reference.gravity.value;
+        let qf = 0.5 * rho;
+        let h = &p.hydrodynamics;
+        let mass = p.mass.mass.value * qf * l.powi(3);
+        let iy = p.mass.iy.value * qf * l.powi(5);
+        let x_g = p.mass.x_gb.value;
+        let z_wdot = h.z_wdot.value * qf * l.powi(3);
+        let z_qdot = h.z_qdot.value * qf * l.powi(4);
+        let m_wdot = h.m_wdot.value * qf * l.powi(4);
+        let m_qdot = h.m_qdot.value * qf * l.powi(5);
+        let mm = [
+            [mass - z_wdot, -(z_qdot + mass * x_g)],
+            [-(m_wdot + mass * x_g), iy - m_qdot],
+        ];
+        let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
+        let mass_inv = [
+            [mm[1][1] / det, -mm[0][1] / det],
+            [-mm[1][0] / det, mm[0][0] / det],
+        ];
+        let camber_ref = p.camber.camber_ref.value;
+        let profile = match (&p.crossflow.breadth, &p.crossflow.stations) {
+            (_, Some(s)) => BreadthProfile::from_stations(
+                s.x.iter().copied().zip(s.b.iter().copied()).collect(),
+            ),
+            (Some(b), None) => BreadthProfile::constant(b.value, -0.5 * l, 0.5 * l),
+            (None, None) => BreadthProfile::constant(0.0, -0.5 * l, 0.5 * l),
+        }
+        .expect("validated by VehicleParams::validate");
+        Self {
+            speed: u,
+            length: l,
+            mass,
+            weight: mass * g,
+            x_gb: x_g,
+            z_gb: p.mass.z_gb.value,
+            z_delta: p.camber.z_delta.value * qf * l * l * u * u / camber_ref,
+            m_delta: p.camber.m_delta.value * qf * l.powi(3) * u * u / camber_ref,
+            theta_max: p.limits.theta_max.value,
+            z_w: h.z_w.value * qf * l * l * u,
+            z_q_net: h.z_q.value * qf * l.powi(3) * u + mass * u,
+            m_w: h.m_w.value * qf * l.powi(3) * u,
+            m_q_net: h.m_q.value * qf * l.powi(4) * u - mass * x_g * u,
+            mass_inv,
+            half_rho_cd: qf * p.crossflow.cd.value,
+            profile,
+        }
+    }
+
+    /// The breadth profile of the crossflow integral.
+    pub fn profile(&self) -> &BreadthProfile {
+        &self.profile
+    }
+
+    /// Maps a heave force and a pitch moment to (w', q') through the inverse mass matrix.
+    fn accelerations<T: Scalar>(&self, heave: T, pitch: T) -> (T, T) {
+        let mi = &self.mass_inv;
+        (
+            heave * mi[0][0] + pitch * mi[0][1],
+            heave * mi[1][0] + pitch * mi[1][1],
+        )
+    }
+
+    /// The full right-hand side `x' = f(x) + forcing` of Eq. (5).
+    pub fn rhs<T: Scalar>(&self, x: [T; 4], forcing: Forcing<T>) -> [T; 4] {
+        let [_, w, q, theta] = x;
+        let (cf_force, cf_moment) = self.profile.integrals(w, q);
+        let zg = self.z_gb;
+        let heave = w * self.z_w + q * self.z_q_net + q * q * (self.mass * zg)
+            - cf_force * self.half_rho_cd
+            + forcing.heave;
+        let restoring = theta.cos() * self.x_gb + theta.sin() * self.z_gb;
+        let pitch = w * self.m_w + q * self.m_q_net - w * q * (self.mass * zg)
+            + cf_moment * self.half_rho_cd
+            - restoring * self.weight
+            + forcing.pitch;
+        let (wdot, qdot) = self.accelerations(heave, pitch);
+        let zdot = -(theta.sin() * self.speed) + w * theta.cos() + forcing.zdot_fluid;
+        [zdot, wdot, qdot, q]
+    }
+
+    /// The unforced drift `f(x) = A x + g(x)` of Eq. (6).
+    pub fn drift<T: Scalar>(&self, x: [T; 4]) -> [T; 4] {
+        let zero = T::cst(0.0);
+        self.rhs(
+            x,
+            Forcing {
+                heave: zero,
+                pitch: zero,
+                zdot_fluid: zero,
+            },
+        )
+    }
+
+    /// The design matrices of Eq. (6): `A` (linear hydrodynamics and kinematics
+    /// `z' = w - U θ`, with the restoring and crossflow terms left in g(x)) and
+    /// `B` with columns for δ [m], f_p [N], m_p [N m].
+    pub fn linear_design(&self) -> (Matrix4<f64>, Matrix4x3<f64>) {
+        let mi = &self.mass_inv;
+        let lin = [[self.z_w, self.z_q_net], [self.m_w, self.m_q_net]];
+        let mut a = Matrix4::zeros();
+        a[(0, 1)] = 1.0;
+        a[(0, 3)] = -self.speed;
+        for r in 0..2 {
+            for c in 0..2 {
+                a[(1 + r, 1 + c)] = mi[r][0] * lin[0][c] + mi[r][1] * lin[1][c];
+            }
+        }
+        a[(3, 2)] = 1.0;
+        let mut b = Matrix4x3::zeros();
+        let inputs = [[self.z_delta, 1.0, 0.0], [self.m_delta, 0.0, 1.0]];
+        for r in 0..2 {
+            for c in 0..3 {
+                b[(1 + r, c)] = mi[r][0] * inputs[0][c] + mi[r][1] * inputs[1][c];
+            }
+        }
+        (a, b)
+    }
+
+    /// The camber column `b` of `B` [per m of camber].
+    pub fn camber_column(&self) -> Vector4<f64> {
+        self.linear_design().1.column(0).into_owned()
+    }
+
+    /// Forcing from camber δ [m] and disturbance/foil terms.
+    pub fn camber_forcing(&self, delta: f64, extra: Forcing<f64>) -> Forcing<f64> {
+        Forcing {
+            heave: self.z_delta * delta + extra.heave,
+            pitch: self.m_delta * delta + extra.pitch,
+            zdot_fluid: extra.zdot_fluid,
+        }
+    }
+}

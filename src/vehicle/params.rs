@@ -1,0 +1,376 @@
+//! The vehicle file: the Appendix parameters of the paper (nondimensional, as
+//! printed) with a unit and a provenance for every value.
+//!
+//! Coefficients are nondimensional as in Eq. (1): forces by `½ρL²U²`, moments by
+//! `½ρL³U²`, mass by `½ρL³`, inertia by `½ρL⁵`. They are converted to SI in one
+//! place, [`crate::vehicle::VehicleModel::new`].
+
+use crate::config::{load_toml, ConfigError};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Where a value comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Source {
+    /// Printed in the paper's Appendix.
+    Appendix,
+    /// Inferred from the paper's printed results (the note says how).
+    Inferred,
+    /// Calibrated against a printed result (the note says to what).
+    Calibrated,
+    /// Taken from the wider literature (the note gives the reference).
+    Literature,
+}
+
+/// One value with its unit and provenance.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Param {
+    /// The value, in `unit`.
+    pub value: f64,
+    /// The unit; `-` for a nondimensional coefficient. Must match the field's unit.
+    pub unit: String,
+    /// Where the value comes from.
+    pub source: Source,
+    /// How it was inferred or calibrated, or what the Appendix printed.
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
+/// Reference scales and environment.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reference {
+    /// Body length L [m].
+    pub length: Param,
+    /// Held forward speed U [m/s].
+    pub speed: Param,
+    /// Water density rho [kg/m^3].
+    pub density: Param,
+    /// Gravitational acceleration g [m/s^2].
+    pub gravity: Param,
+}
+
+/// Mass properties.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassProperties {
+    /// Mass m' [-] (by ½ρL³); neutrally buoyant, so W = B = m g.
+    pub mass: Param,
+    /// Pitch moment of inertia I_y' [-] (by ½ρL⁵).
+    pub iy: Param,
+    /// x_GB = x_G - x_B [m]; the centre of buoyancy is taken at the origin.
+    pub x_gb: Param,
+    /// z_GB = z_G - z_B [m] (positive: CG below CB, restoring).
+    pub z_gb: Param,
+}
+
+/// Nondimensional hydrodynamic derivatives of Eq. (1).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hydrodynamics {
+    /// Z_wdot' [-].
+    pub z_wdot: Param,
+    /// Z_qdot' [-].
+    pub z_qdot: Param,
+    /// Z_w' [-].
+    pub z_w: Param,
+    /// Z_q' [-].
+    pub z_q: Param,
+    /// M_wdot' [-].
+    pub m_wdot: Param,
+    /// M_qdot' [-].
+    pub m_qdot: Param,
+    /// M_w' [-].
+    pub m_w: Param,
+    /// M_q' [-].
+    pub m_q: Param,
+}
+
+/// Dorsal fin camber effectiveness.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camber {
+    /// Z_delta' [-]: normal force per unit nondimensional camber.
+    pub z_delta: Param,
+    /// M_delta' [-]: moment per unit nondimensional camber (0 in the paper).
+    pub m_delta: Param,
+    /// Camber [m] that corresponds to a nondimensional camber of 1.
+    pub camber_ref: Param,
+}
+
+/// Breadth stations for the crossflow integral.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stations {
+    /// Body-axis positions [m], tail first, increasing.
+    pub x: Vec<f64>,
+    /// Breadths [m] at those positions.
+    pub b: Vec<f64>,
+    /// Always "m".
+    pub unit: String,
+    /// Provenance.
+    pub source: Source,
+    /// How the table was obtained.
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
+/// Crossflow drag: `C_D ∫ b(x)(w - xq)|w - xq| dx`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Crossflow {
+    /// Crossflow drag coefficient C_D [-].
+    pub cd: Param,
+    /// A constant breadth [m] from -L/2 to L/2 (give this or `stations`).
+    #[serde(default)]
+    pub breadth: Option<Param>,
+    /// A breadth table (give this or `breadth`).
+    #[serde(default)]
+    pub stations: Option<Stations>,
+}
+
+/// Model validity limits.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// theta_m [rad] < pi/2: a run whose |theta| reaches it stops (Eq. 12 assumes |theta| <= theta_m).
+    pub theta_max: Param,
+}
+
+/// A whole vehicle file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleParams {
+    /// Display name.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Reference scales.
+    pub reference: Reference,
+    /// Mass properties.
+    pub mass: MassProperties,
+    /// Hydrodynamic derivatives.
+    pub hydrodynamics: Hydrodynamics,
+    /// Dorsal camber effectiveness.
+    pub camber: Camber,
+    /// Crossflow drag.
+    pub crossflow: Crossflow,
+    /// Validity limits.
+    pub limits: Limits,
+}
+
+/// The coefficients a scenario or sweep may scale by name, with their units.
+pub const SCALABLE: &[&str] = &[
+    "z_wdot", "z_qdot", "z_w", "z_q", "m_wdot", "m_qdot", "m_w", "m_q", "z_delta", "m_delta", "cd",
+    "mass", "iy", "z_gb", "x_gb",
+];
+
+impl VehicleParams {
+    /// Reads and validates a vehicle file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let params: Self = load_toml(path)?;
+        params.validate(path)?;
+        Ok(params)
+    }
+
+    /// Every scalar field as `(dotted name, param, expected unit)`.
+    fn fields(&self) -> Vec<(&'static str, &Param, &'static str)> {
+        let r = &self.reference;
+        let m = &self.mass;
+        let h = &self.hydrodynamics;
+        let c = &self.camber;
+        let mut out = vec![
+            ("reference.length", &r.length, "m"),
+            ("reference.speed", &r.speed, "m/s"),
+            ("reference.density", &r.density, "kg/m^3"),
+            ("reference.gravity", &r.gravity, "m/s^2"),
+            ("mass.mass", &m.mass, "-"),
+            ("mass.iy", &m.iy, "-"),
+            ("mass.x_gb", &m.x_gb, "m"),
+            ("mass.z_gb", &m.z_gb, "m"),
+            ("hydrodynamics.z_wdot", &h.z_wdot, "-"),
+            ("hydrodynamics.z_qdot", &h.z_qdot, "-"),
+            ("hydrodynamics.z_w", &h.z_w, "-"),
+            ("hydrodynamics.z_q", &h.z_q, "-"),
+            ("hydrodynamics.m_wdot", &h.m_wdot, "-"),
+            ("hydrodynamics.m_qdot", &h.m_qdot, "-"),
+            ("hydrodynamics.m_w", &h.m_w, "-"),
+            ("hydrodynamics.m_q", &h.m_q, "-"),
+            ("camber.z_delta", &c.z_delta, "-"),
+            ("camber.m_delta", &c.m_delta, "-"),
+            ("camber.camber_ref", &c.camber_ref, "m"),
+            ("crossflow.cd", &self.crossflow.cd, "-"),
+            ("limits.theta_max", &self.limits.theta_max, "rad"),
+        ];
+        if let Some(b) = &self.crossflow.breadth {
+            out.push(("crossflow.breadth", b, "m"));
+        }
+        out
+    }
+
+    /// Checks units, finiteness and physical ranges; errors name the field.
+    pub fn validate(&self, file: &Path) -> Result<(), ConfigError> {
+        for (name, p, unit) in self.fields() {
+            if !p.value.is_finite() {
+                return Err(ConfigError::invalid(
+                    file,
+                    name,
+                    format!("value {} is not finite", p.value),
+                ));
+            }
+            if p.unit != unit {
+                return Err(ConfigError::invalid(
+                    file,
+                    name,
+                    format!("unit must be \"{unit}\", got \"{}\"", p.unit),
+                ));
+            }
+        }
+        let positive = [
+            ("reference.length", self.reference.length.value),
+            ("reference.speed", self.reference.speed.value),
+            ("reference.density", self.reference.density.value),
+            ("reference.gravity", self.reference.gravity.value),
+            ("mass.mass", self.mass.mass.value),
+            ("mass.iy", self.mass.iy.value),
+            ("camber.camber_ref", self.camber.camber_ref.value),
+        ];
+        for (name, v) in positive {
+            if v <= 0.0 {
+                return Err(ConfigError::invalid(
+                    file,
+                    name,
+                    format!("must be positive, got {v}"),
+                ));
+            }
+        }
+        if self.crossflow.cd.value < 0.0 {
+            return Err(ConfigError::invalid(
+                file,
+                "crossflow.cd",
+                "must not be negative",
+            ));
+        }
+        let tm = self.limits.theta_max.value;
+        if tm <= 0.0 || tm >= std::f64::consts::FRAC_PI_2 {
+            return Err(ConfigError::invalid(
+                file,
+                "limits.theta_max",
+                format!("must lie in (0, pi/2), got {tm}"),
+            ));
+        }
+        match (&self.crossflow.breadth, &self.crossflow.stations) {
+            (Some(_), Some(_)) => {
+                return Err(ConfigError::invalid(
+                    file,
+                    "crossflow",
+                    "give `breadth` or `stations`, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(ConfigError::invalid(
+                    file,
+                    "crossflow",
+                    "missing field `breadth` (or `stations`)",
+                ))
+            }
+            (Some(b), None) if b.value < 0.0 => {
+                return Err(ConfigError::invalid(
+                    file,
+                    "crossflow.breadth",
+                    "must not be negative",
+                ))
+            }
+            (None, Some(s)) => {
+                if s.unit != "m" {
+                    return Err(ConfigError::invalid(
+                        file,
+                        "crossflow.stations.unit",
+                        "must be \"m\"",
+                    ));
+                }
+                if s.x.len() != s.b.len() {
+                    return Err(ConfigError::invalid(
+                        file,
+                        "crossflow.stations",
+                        "`x` and `b` differ in length",
+                    ));
+                }
+                let pts: Vec<_> = s.x.iter().copied().zip(s.b.iter().copied()).collect();
+                crate::vehicle::BreadthProfile::from_stations(pts)
+                    .map_err(|e| ConfigError::invalid(file, "crossflow.stations", e.to_string()))?;
+            }
+            _ => {}
+        }
+        let m_eff = self.mass.mass.value - self.hydrodynamics.z_wdot.value;
+        let j_eff = self.mass.iy.value - self.hydrodynamics.m_qdot.value;
+        if m_eff <= 0.0 || j_eff <= 0.0 {
+            return Err(ConfigError::invalid(
+                file,
+                "hydrodynamics",
+                "mass + added mass (m' - Z_wdot') and inertia + added inertia (I_y' - M_qdot') must be positive",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Mutable access to a scalable coefficient by its [`SCALABLE`] name.
+    pub fn coefficient_mut(&mut self, name: &str) -> Option<&mut f64> {
+        let h = &mut self.hydrodynamics;
+        Some(match name {
+            "z_wdot" => &mut h.z_wdot.value,
+            "z_qdot" => &mut h.z_qdot.value,
+            "z_w" => &mut h.z_w.value,
+            "z_q" => &mut h.z_q.value,
+            "m_wdot" => &mut h.m_wdot.value,
+            "m_qdot" => &mut h.m_qdot.value,
+            "m_w" => &mut h.m_w.value,
+            "m_q" => &mut h.m_q.value,
+            "z_delta" => &mut self.camber.z_delta.value,
+            "m_delta" => &mut self.camber.m_delta.value,
+            "cd" => &mut self.crossflow.cd.value,
+            "mass" => &mut self.mass.mass.value,
+            "iy" => &mut self.mass.iy.value,
+            "z_gb" => &mut self.mass.z_gb.value,
+            "x_gb" => &mut self.mass.x_gb.value,
+            _ => return None,
+        })
+    }
+
+    /// A copy with the named coefficients multiplied by their factors.
+    /// `file` and `field` locate the scale table for error messages.
+    pub fn scaled(
+        &self,
+        factors: &BTreeMap<String, f64>,
+        file: &Path,
+        field: &str,
+    ) -> Result<Self, ConfigError> {
+        let mut out = self.clone();
+        for (name, &factor) in factors {
+            if !factor.is_finite() {
+                return Err(ConfigError::invalid(
+                    file,
+                    format!("{field}.{name}"),
+                    "factor is not finite",
+                ));
+            }
+            let slot = out.coefficient_mut(name).ok_or_else(|| {
+                ConfigError::invalid(
+                    file,
+                    format!("{field}.{name}"),
+                    format!(
+                        "unknown coefficient; expected one of {}",
+                        SCALABLE.join(", ")
+                    ),
+                )
+            })?;
+            *slot *= factor;
+        }
+        out.validate(file)?;
+        Ok(out)
+    }
+}

@@ -7,6 +7,8 @@
 //! [`disturbance`] (Eq. 2 and Section C), [`sim`] (integrators and the closed loop),
 //! [`scenario`] (input files), [`output`] (CSV, JSON, figures, report).
 #![warn(missing_docs)]
+// `!(x > 0.0)` is used on purpose: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analysis;
 pub mod config;

@@ -48,11 +48,11 @@ enum Command {
         #[arg(long, default_value = "scenarios/paper")]
         scenarios: PathBuf,
     },
-    /// Print the camber_ref [m] that makes a scenario's peak camber equal a target.
+    /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     Calibrate {
         /// Scenario file (normally scenarios/paper/fig3_nominal.toml).
         scenario: PathBuf,
-        /// Target peak camber [mm] (the paper's delta_m = 26.3 mm for Fig. 3).
+        /// Target peak camber (mm) (the paper's delta_m = 26.3 mm for Fig. 3).
         #[arg(long, default_value_t = 26.3)]
         target_camber_mm: f64,
     },

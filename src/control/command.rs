@@ -17,18 +17,18 @@ pub enum CommandGenerator {
         zeta: f64,
         /// Natural frequency omega_r > 0 [rad/s].
         omega: f64,
-        /// Start depth [m].
+        /// Start depth (m).
         initial_depth: f64,
-        /// Target depth z* [m].
+        /// Target depth z* (m).
         target_depth: f64,
     },
     /// `(s + lambda)^4 y_r = lambda^4 z*`, lambda [1/s].
     FourthOrder {
         /// Pole lambda_c > 0 [1/s].
         lambda: f64,
-        /// Start depth [m].
+        /// Start depth (m).
         initial_depth: f64,
-        /// Target depth z* [m].
+        /// Target depth z* (m).
         target_depth: f64,
     },
 }
@@ -66,7 +66,7 @@ impl CommandGenerator {
         }
     }
 
-    /// The target depth z* [m].
+    /// The target depth z* (m).
     pub fn target_depth(&self) -> f64 {
         match *self {
             Self::SecondOrder { target_depth, .. } | Self::FourthOrder { target_depth, .. } => {
@@ -75,7 +75,7 @@ impl CommandGenerator {
         }
     }
 
-    /// `[y_r, y_r', y_r'', y_r''']` at time `t` [s] (SI units).
+    /// `[y_r, y_r', y_r'', y_r''']` at time `t` (s) (SI units).
     pub fn reference(&self, t: f64) -> [f64; 4] {
         let t = t.max(0.0);
         match *self {

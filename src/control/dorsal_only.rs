@@ -51,7 +51,7 @@ pub struct DorsalOnlyGains {
     pub k2: f64,
     /// sgn or sat.
     pub switching: Switching,
-    /// Optional camber limit |δ| <= limit [m].
+    /// Optional camber limit |δ| <= limit (m).
     pub camber_limit: Option<f64>,
     /// The run stops if |b*(x)| falls below this fraction of |b*(0)|.
     pub min_b_star_fraction: f64,
@@ -122,9 +122,9 @@ pub struct LieTerms {
 /// One evaluation of the law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DorsalOutput {
-    /// Camber applied [m] (after the optional limit).
+    /// Camber applied (m) (after the optional limit).
     pub delta: f64,
-    /// Camber the law asked for [m].
+    /// Camber the law asked for (m).
     pub delta_unlimited: f64,
     /// Sliding variable S of Eq. (52).
     pub s: f64,

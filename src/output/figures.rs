@@ -24,7 +24,7 @@ const PALETTE: [RGBColor; 4] = [
 pub struct Series {
     /// Legend text.
     pub label: String,
-    /// (t [s], value) points.
+    /// (t (s), value) points.
     pub points: Vec<(f64, f64)>,
 }
 

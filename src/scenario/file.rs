@@ -47,7 +47,7 @@ pub enum CommandSpec {
     FourthOrder {
         /// lambda_c [1/s].
         lambda_c: f64,
-        /// z* [m].
+        /// z* (m).
         target_depth_m: f64,
     },
     /// Eq. (8).
@@ -56,7 +56,7 @@ pub enum CommandSpec {
         zeta: f64,
         /// omega_r [rad/s].
         omega_rad_s: f64,
-        /// z* [m].
+        /// z* (m).
         target_depth_m: f64,
     },
 }
@@ -92,7 +92,7 @@ pub enum ControllerSpec {
         /// Boundary layer epsilon [m/s²], required with `saturation`.
         #[serde(default)]
         epsilon: Option<f64>,
-        /// Optional camber limit [m].
+        /// Optional camber limit (m).
         #[serde(default)]
         camber_limit_m: Option<f64>,
         /// Stop when |b*| < this fraction of |b*(0)| (default 1e-3).
@@ -105,7 +105,7 @@ pub enum ControllerSpec {
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
-    /// z(0) [m].
+    /// z(0) (m).
     #[serde(default)]
     pub z_m: f64,
     /// w(0) [m/s].
@@ -114,7 +114,7 @@ pub struct InitialSpec {
     /// q(0) [rad/s].
     #[serde(default)]
     pub q_rad_s: f64,
-    /// theta(0) [rad].
+    /// theta(0) (rad).
     #[serde(default)]
     pub theta_rad: f64,
 }
@@ -127,17 +127,17 @@ pub struct WaveSpec {
     pub frequency_rad_s: f64,
     /// k in e^{-k z} [1/m].
     pub decay_per_m: f64,
-    /// F_d [N].
+    /// F_d (N).
     pub force_amplitude_n: f64,
-    /// Phase of f_d [deg].
+    /// Phase of f_d (deg).
     pub force_phase_deg: f64,
     /// M_d [N m].
     pub moment_amplitude_nm: f64,
-    /// Phase of m_d [deg].
+    /// Phase of m_d (deg).
     pub moment_phase_deg: f64,
     /// Amplitude of z'_f [m/s].
     pub fluid_velocity_amplitude_m_s: f64,
-    /// Phase of z'_f [deg].
+    /// Phase of z'_f (deg).
     pub fluid_velocity_phase_deg: f64,
 }
 
@@ -167,14 +167,14 @@ pub enum IntegratorSpec {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    /// Duration [s].
+    /// Duration (s).
     pub duration_s: f64,
-    /// Output sample interval [s] (default 0.01).
+    /// Output sample interval (s) (default 0.01).
     #[serde(default = "default_sample")]
     pub sample_s: f64,
     /// Integrator.
     pub integrator: IntegratorSpec,
-    /// RK4 step [s] (default 1e-3).
+    /// RK4 step (s) (default 1e-3).
     #[serde(default)]
     pub step_s: Option<f64>,
     /// Dopri5 relative tolerance (default 1e-8).
@@ -183,7 +183,7 @@ pub struct SimulationSpec {
     /// Dopri5 absolute tolerance (default 1e-10).
     #[serde(default)]
     pub atol: Option<f64>,
-    /// Dopri5 largest step [s] (default 0.1).
+    /// Dopri5 largest step (s) (default 0.1).
     #[serde(default)]
     pub max_step_s: Option<f64>,
 }

@@ -7,35 +7,35 @@ use serde::Serialize;
 
 /// Settling band as a fraction of |z*|.
 pub const SETTLING_BAND: f64 = 0.02;
-/// Window of the steady oscillation metric [s].
+/// Window of the steady oscillation metric (s).
 pub const STEADY_WINDOW_S: f64 = 10.0;
 
 /// Metrics of one run (SI unless the key says otherwise).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
-    /// z_em = max |z - y_r| [m].
+    /// z_em = max |z - y_r| (m).
     pub max_depth_error_m: f64,
-    /// xi_1m = max |z_a - y_r| [m].
+    /// xi_1m = max |z_a - y_r| (m).
     pub max_output_error_m: f64,
-    /// delta_m = max |delta| [m].
+    /// delta_m = max |delta| (m).
     pub max_camber_m: f64,
-    /// delta_m [mm].
+    /// delta_m (mm).
     pub max_camber_mm: f64,
-    /// max |theta| [deg].
+    /// max |theta| (deg).
     pub max_pitch_deg: f64,
-    /// max |theta| [rad].
+    /// max |theta| (rad).
     pub max_pitch_rad: f64,
-    /// First time after which |z - z*| stays within 2 % of |z*| [s]; null if it never does.
+    /// First time after which |z - z*| stays within 2 % of |z*| (s); null if it never does.
     pub settling_time_s: Option<f64>,
-    /// z at the end [m].
+    /// z at the end (m).
     pub final_depth_m: f64,
-    /// max z - min z over the last 10 s [m].
+    /// max z - min z over the last 10 s (m).
     pub steady_depth_oscillation_pp_m: f64,
-    /// max |theta| over the last 10 s [deg].
+    /// max |theta| over the last 10 s (deg).
     pub steady_pitch_amplitude_deg: f64,
-    /// Target depth z* [m].
+    /// Target depth z* (m).
     pub target_depth_m: f64,
-    /// Run duration [s].
+    /// Run duration (s).
     pub duration_s: f64,
     /// Right-hand-side evaluations.
     pub rhs_evals: u64,

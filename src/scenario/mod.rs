@@ -23,9 +23,9 @@ use std::path::{Path, PathBuf};
 /// Integrator choice, validated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Integrator {
-    /// Fixed step [s].
+    /// Fixed step (s).
     Rk4 {
-        /// Step [s].
+        /// Step (s).
         step: f64,
     },
     /// Adaptive.

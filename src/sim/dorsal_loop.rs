@@ -18,27 +18,27 @@ const NAMES: [&str; LOOP_STATES] = ["z", "w", "q", "theta", "int_xi1"];
 /// One output sample of a dorsal-only run, SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
-    /// Depth [m].
+    /// Depth (m).
     pub z: f64,
     /// Heave velocity [m/s].
     pub w: f64,
     /// Pitch rate [rad/s].
     pub q: f64,
-    /// Pitch [rad].
+    /// Pitch (rad).
     pub theta: f64,
-    /// Output z_a = C~x [m].
+    /// Output z_a = C~x (m).
     pub z_a: f64,
-    /// Reference y_r [m].
+    /// Reference y_r (m).
     pub y_r: f64,
-    /// Camber applied [m].
+    /// Camber applied (m).
     pub delta: f64,
     /// Sliding variable S [m/s²].
     pub s: f64,
     /// b*(x) [1/s³ per m of camber... in SI: m/s³ per m].
     pub b_star: f64,
-    /// Wave heave force f_d [N].
+    /// Wave heave force f_d (N).
     pub f_d: f64,
     /// Wave pitch moment m_d [N m].
     pub m_d: f64,

@@ -12,7 +12,7 @@ pub enum SimError {
     /// The state became non-finite or left the model's range.
     #[error("diverged at t = {t:.6} s: {reason}; state {state}")]
     Diverged {
-        /// Time [s].
+        /// Time (s).
         t: f64,
         /// Named state values.
         state: String,
@@ -22,7 +22,7 @@ pub enum SimError {
     /// The system (e.g. the controller) could not be evaluated.
     #[error("stopped at t = {t:.6} s: {message}; state {state}")]
     Fault {
-        /// Time [s].
+        /// Time (s).
         t: f64,
         /// Named state values.
         state: String,
@@ -32,9 +32,9 @@ pub enum SimError {
     /// The adaptive stepper could not meet its tolerance.
     #[error("step size {h:.3e} s fell below the minimum at t = {t:.6} s; state {state}")]
     StepSizeTooSmall {
-        /// Time [s].
+        /// Time (s).
         t: f64,
-        /// Step [s].
+        /// Step (s).
         h: f64,
         /// Named state values.
         state: String,
@@ -72,9 +72,9 @@ pub trait Monitored<const N: usize>: OdeSystem<N> {
 /// Output sampling: every `dt` seconds from 0 to `t_end`, both included.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampling {
-    /// End time [s].
+    /// End time (s).
     pub t_end: f64,
-    /// Sample interval [s].
+    /// Sample interval (s).
     pub dt: f64,
 }
 

@@ -20,16 +20,16 @@ pub trait OdeSystem<const N: usize> {
 pub enum StepError<F> {
     /// The system's right-hand side faulted at time `t`.
     Fault {
-        /// Time of the failing evaluation [s].
+        /// Time of the failing evaluation (s).
         t: f64,
         /// The fault.
         fault: F,
     },
     /// The adaptive step fell below its minimum.
     StepSizeTooSmall {
-        /// Time [s].
+        /// Time (s).
         t: f64,
-        /// Step [s].
+        /// Step (s).
         h: f64,
     },
 }
@@ -37,7 +37,7 @@ pub enum StepError<F> {
 /// The end of one accepted step.
 #[derive(Clone, Copy, Debug)]
 pub struct Step<const N: usize> {
-    /// New time [s].
+    /// New time (s).
     pub t: f64,
     /// New state.
     pub x: SVector<f64, N>,
@@ -83,10 +83,11 @@ fn eval<S: OdeSystem<N>, const N: usize>(
     sys.rhs(t, x).map_err(|fault| StepError::Fault { t, fault })
 }
 
-/// End time of a step of nominal size `h` from `t`, snapped to `t_max` when within a hair of it.
+/// End time of a step of nominal size `h` from `t`, snapped to `t_max` when within 1e-6 h of it
+/// (so accumulated round-off never leaves a sliver step before an event or the end).
 fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
     let end = t + h;
-    if end >= t_max - 1e-9 * h.max(f64::EPSILON) {
+    if end >= t_max - 1e-6 * h.max(f64::EPSILON) {
         t_max
     } else {
         end
@@ -101,7 +102,7 @@ pub struct Rk4 {
 }
 
 impl Rk4 {
-    /// A stepper with step `h` [s] > 0.
+    /// A stepper with step `h` (s) > 0.
     pub fn new(h: f64) -> Self {
         Self {
             h,
@@ -150,9 +151,9 @@ pub struct Tolerances {
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
-    /// Largest step [s].
+    /// Largest step (s).
     pub h_max: f64,
-    /// Smallest step [s] before giving up.
+    /// Smallest step (s) before giving up.
     pub h_min: f64,
 }
 
@@ -406,7 +407,7 @@ mod tests {
     fn hermite_interpolates_to_third_order() {
         let x0 = Vector2::new(1.0, 0.0);
         let f0 = Oscillator.rhs(0.0, &x0).unwrap();
-        let h = 0.1;
+        let h: f64 = 0.1;
         let x1 = Vector2::new(h.cos(), -h.sin());
         let s = Step {
             t: h,

@@ -17,7 +17,7 @@ const GAUSS3: [(f64, f64); 3] = [
     (0.774_596_669_241_483_4, 5.0 / 9.0),
 ];
 
-/// A breadth profile `b(x)` [m] along the body axis `x` [m] (positive towards the nose).
+/// A breadth profile `b(x)` (m) along the body axis `x` (m) (positive towards the nose).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BreadthProfile {
     /// Stations `(x, b)`, sorted by strictly increasing `x`, at least two.
@@ -39,7 +39,7 @@ pub enum ProfileError {
 }
 
 impl BreadthProfile {
-    /// A profile from `(x [m], b [m])` stations, tail first.
+    /// A profile from `(x (m), b (m))` stations, tail first.
     pub fn from_stations(stations: Vec<(f64, f64)>) -> Result<Self, ProfileError> {
         if stations.len() < 2 {
             return Err(ProfileError::TooFewStations(stations.len()));
@@ -65,7 +65,7 @@ impl BreadthProfile {
         &self.stations
     }
 
-    /// Linear interpolation of the breadth [m] at `x` (zero outside the body).
+    /// Linear interpolation of the breadth (m) at `x` (zero outside the body).
     pub fn breadth_at(&self, x: f64) -> f64 {
         let s = &self.stations;
         if x < s[0].0 || x > s[s.len() - 1].0 {

@@ -2,7 +2,7 @@
 //! and dimensional time.
 //!
 //! State `x = (z, w, q, theta)`: depth [m, positive down], heave velocity [m/s,
-//! positive down], pitch rate [rad/s, positive nose up], pitch angle [rad].
+//! positive down], pitch rate [rad/s, positive nose up], pitch angle (rad).
 //!
 //! ```text
 //! (m - Z_wdot) w' - (Z_qdot + m x_G) q' = Z_w w + (Z_q + m U) q + m z_G q²
@@ -22,13 +22,13 @@ use nalgebra::{Matrix4, Matrix4x3, Vector4};
 
 /// Index of each state in `x = (z, w, q, theta)`.
 pub mod idx {
-    /// Depth z [m].
+    /// Depth z (m).
     pub const Z: usize = 0;
     /// Heave velocity w [m/s].
     pub const W: usize = 1;
     /// Pitch rate q [rad/s].
     pub const Q: usize = 2;
-    /// Pitch angle theta [rad].
+    /// Pitch angle theta (rad).
     pub const THETA: usize = 3;
 }
 
@@ -38,7 +38,7 @@ pub const STATE_NAMES: [&str; 4] = ["z", "w", "q", "theta"];
 /// External forcing of the body, all in SI.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Forcing<T> {
-    /// Net heave force other than hydrodynamic reactions [N] (Z_δ δ + f_p + f_d).
+    /// Net heave force other than hydrodynamic reactions (N) (Z_δ δ + f_p + f_d).
     pub heave: T,
     /// Net pitch moment other than hydrodynamic reactions [N m] (M_δ δ + m_p + m_d).
     pub pitch: T,
@@ -51,21 +51,21 @@ pub struct Forcing<T> {
 pub struct VehicleModel {
     /// Forward speed U [m/s].
     pub speed: f64,
-    /// Length L [m].
+    /// Length L (m).
     pub length: f64,
-    /// Mass m [kg].
+    /// Mass m (kg).
     pub mass: f64,
-    /// Weight W = m g [N] (neutrally buoyant).
+    /// Weight W = m g (N) (neutrally buoyant).
     pub weight: f64,
-    /// x_GB [m].
+    /// x_GB (m).
     pub x_gb: f64,
-    /// z_GB [m].
+    /// z_GB (m).
     pub z_gb: f64,
     /// Camber force derivative Z_δ [N/m].
     pub z_delta: f64,
     /// Camber moment derivative M_δ [N m/m].
     pub m_delta: f64,
-    /// Pitch limit theta_m [rad].
+    /// Pitch limit theta_m (rad).
     pub theta_max: f64,
     z_w: f64,
     z_q_net: f64,
@@ -177,7 +177,7 @@ impl VehicleModel {
 
     /// The design matrices of Eq. (6): `A` (linear hydrodynamics and kinematics
     /// `z' = w - U θ`, with the restoring and crossflow terms left in g(x)) and
-    /// `B` with columns for δ [m], f_p [N], m_p [N m].
+    /// `B` with columns for δ (m), f_p (N), m_p [N m].
     pub fn linear_design(&self) -> (Matrix4<f64>, Matrix4x3<f64>) {
         let mi = &self.mass_inv;
         let lin = [[self.z_w, self.z_q_net], [self.m_w, self.m_q_net]];
@@ -205,7 +205,7 @@ impl VehicleModel {
         self.linear_design().1.column(0).into_owned()
     }
 
-    /// Forcing from camber δ [m] and disturbance/foil terms.
+    /// Forcing from camber δ (m) and disturbance/foil terms.
     pub fn camber_forcing(&self, delta: f64, extra: Forcing<f64>) -> Forcing<f64> {
         Forcing {
             heave: self.z_delta * delta + extra.heave,

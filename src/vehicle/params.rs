@@ -43,7 +43,7 @@ pub struct Param {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Reference {
-    /// Body length L [m].
+    /// Body length L (m).
     pub length: Param,
     /// Held forward speed U [m/s].
     pub speed: Param,
@@ -61,9 +61,9 @@ pub struct MassProperties {
     pub mass: Param,
     /// Pitch moment of inertia I_y' [-] (by ½ρL⁵).
     pub iy: Param,
-    /// x_GB = x_G - x_B [m]; the centre of buoyancy is taken at the origin.
+    /// x_GB = x_G - x_B (m); the centre of buoyancy is taken at the origin.
     pub x_gb: Param,
-    /// z_GB = z_G - z_B [m] (positive: CG below CB, restoring).
+    /// z_GB = z_G - z_B (m) (positive: CG below CB, restoring).
     pub z_gb: Param,
 }
 
@@ -97,7 +97,7 @@ pub struct Camber {
     pub z_delta: Param,
     /// M_delta' [-]: moment per unit nondimensional camber (0 in the paper).
     pub m_delta: Param,
-    /// Camber [m] that corresponds to a nondimensional camber of 1.
+    /// Camber (m) that corresponds to a nondimensional camber of 1.
     pub camber_ref: Param,
 }
 
@@ -105,9 +105,9 @@ pub struct Camber {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stations {
-    /// Body-axis positions [m], tail first, increasing.
+    /// Body-axis positions (m), tail first, increasing.
     pub x: Vec<f64>,
-    /// Breadths [m] at those positions.
+    /// Breadths (m) at those positions.
     pub b: Vec<f64>,
     /// Always "m".
     pub unit: String,
@@ -124,7 +124,7 @@ pub struct Stations {
 pub struct Crossflow {
     /// Crossflow drag coefficient C_D [-].
     pub cd: Param,
-    /// A constant breadth [m] from -L/2 to L/2 (give this or `stations`).
+    /// A constant breadth (m) from -L/2 to L/2 (give this or `stations`).
     #[serde(default)]
     pub breadth: Option<Param>,
     /// A breadth table (give this or `breadth`).
@@ -136,7 +136,7 @@ pub struct Crossflow {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
-    /// theta_m [rad] < pi/2: a run whose |theta| reaches it stops (Eq. 12 assumes |theta| <= theta_m).
+    /// theta_m (rad) < pi/2: a run whose |theta| reaches it stops (Eq. 12 assumes |theta| <= theta_m).
     pub theta_max: Param,
 }
 

@@ -1,0 +1,223 @@
+//! Every bad input of the core issue exits non-zero with one line naming the file
+//! and the field, and never panics.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+/// Runs the CLI and returns (exit success, stderr).
+fn cli(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Asserts a one-line error mentioning every needle, and no panic.
+fn assert_clean_error(args: &[&str], needles: &[&str]) {
+    let (ok, err) = cli(args);
+    assert!(!ok, "expected failure for {args:?}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{n:?} missing from {err:?}");
+    }
+}
+
+fn run_args<'a>(scenario: &'a Path, out: &'a Path) -> Vec<&'a str> {
+    vec![
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]
+}
+
+fn bad_vehicle(dir: &Path, from: &str, to: &str) -> std::path::PathBuf {
+    common::edited(&common::paper_vehicle(), &[(from, to)], dir, "vehicle.toml")
+}
+
+#[test]
+fn missing_file() {
+    assert_clean_error(
+        &["analyze", "no/such/vehicle.toml"],
+        &["no/such/vehicle.toml", "cannot read"],
+    );
+    assert_clean_error(
+        &["run", "no/such/scenario.toml", "--out", "x"],
+        &["no/such/scenario.toml"],
+    );
+}
+
+#[test]
+fn malformed_toml() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(dir.path(), "[reference]", "[reference");
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml:"]);
+}
+
+#[test]
+fn unknown_field_in_vehicle_and_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "[hydrodynamics]\n",
+        "[hydrodynamics]\nz_ww = { value = 1.0, unit = \"-\", source = \"appendix\" }\n",
+    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_ww"]);
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[("k1 = 1.0", "k_1 = 1.0")],
+    );
+    let out = dir.path().join("out");
+    assert_clean_error(&run_args(&s, &out), &["scenario.toml", "k_1"]);
+}
+
+#[test]
+fn missing_required_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "z_w = { value = -0.569e-2, unit = \"-\", source = \"appendix\" }\n",
+        "",
+    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_w"]);
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[("k2 = 0.0101\n", "")],
+    );
+    assert_clean_error(
+        &run_args(&s, &dir.path().join("out")),
+        &["scenario.toml", "k2"],
+    );
+}
+
+#[test]
+fn non_positive_length_or_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "length = { value = 1.282",
+        "length = { value = 0.0",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "reference.length", "positive"],
+    );
+    let v = bad_vehicle(
+        dir.path(),
+        "speed = { value = 3.6",
+        "speed = { value = -3.6",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "reference.speed", "positive"],
+    );
+}
+
+#[test]
+fn nan_coefficient() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "m_w = { value = 0.314e-2",
+        "m_w = { value = nan",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "hydrodynamics.m_w", "not finite"],
+    );
+}
+
+#[test]
+fn wrong_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "z_gb = { value = 0.005788, unit = \"m\"",
+        "z_gb = { value = 0.5788, unit = \"cm\"",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "mass.z_gb", "unit"],
+    );
+}
+
+#[test]
+fn non_hurwitz_lambda() {
+    let dir = tempfile::tempdir().unwrap();
+    // lambda_2 lambda_1 = 17 * 1 < lambda_0 = 20.
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[("lambda_1 = 64.0", "lambda_1 = 1.0")],
+    );
+    assert_clean_error(
+        &run_args(&s, &dir.path().join("out")),
+        &["scenario.toml", "controller.lambda", "Hurwitz"],
+    );
+}
+
+#[test]
+fn non_positive_epsilon() {
+    let dir = tempfile::tempdir().unwrap();
+    for eps in ["0.0", "-0.01"] {
+        let line = format!("\nepsilon = {eps}");
+        let s = common::fig3_with(
+            dir.path(),
+            &common::paper_vehicle(),
+            &[("\nepsilon = 0.01", line.as_str())],
+        );
+        assert_clean_error(
+            &run_args(&s, &dir.path().join("out")),
+            &["scenario.toml", "controller.epsilon"],
+        );
+    }
+}
+
+#[test]
+fn unknown_plant_coefficient() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[(
+            "[simulation]",
+            "[plant]\nscale = { z_v = 1.1 }\n\n[simulation]",
+        )],
+    );
+    assert_clean_error(
+        &run_args(&s, &dir.path().join("out")),
+        &["scenario.toml", "plant.scale.z_v"],
+    );
+}
+
+#[test]
+fn vehicle_without_unstable_zero_or_not_controllable() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = bad_vehicle(
+        dir.path(),
+        "m_w = { value = 0.314e-2",
+        "m_w = { value = -0.314e-2",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "right-half-plane zero"],
+    );
+    let v = bad_vehicle(
+        dir.path(),
+        "z_delta = { value = 0.3398",
+        "z_delta = { value = 0.0",
+    );
+    assert_clean_error(
+        &["analyze", v.to_str().unwrap()],
+        &["vehicle.toml", "not controllable"],
+    );
+}

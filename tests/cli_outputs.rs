@@ -1,0 +1,162 @@
+//! The command line's outputs: `analyze --json`, `run` (CSV, summary, figures),
+//! `paper` (all six scenarios and the report), and a stopped run's message.
+
+mod common;
+
+use std::process::Command;
+
+fn cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_diveplane"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn analyze_json_has_the_documented_keys() {
+    let out = cli(&[
+        "analyze",
+        common::paper_vehicle().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v["state_order"],
+        serde_json::json!(["z", "w", "q", "theta"])
+    );
+    assert_eq!(v["a"].as_array().unwrap().len(), 4);
+    assert_eq!(v["b"].as_array().unwrap().len(), 4);
+    assert_eq!(v["poles"].as_array().unwrap().len(), 4);
+    assert_eq!(v["zeros"][0].as_array().unwrap().len(), 2);
+    assert!((v["mu1"].as_f64().unwrap() - 4.5325).abs() < 5e-3);
+    assert!((v["mu2"].as_f64().unwrap() - 11.3806).abs() < 1e-2);
+    assert!(v["k_p"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["c_tilde"]["z"].as_f64().unwrap(), 1.0);
+    for k in ["w", "q", "theta"] {
+        assert!(v["c_tilde"][k].is_number());
+    }
+}
+
+#[test]
+fn run_writes_timeseries_summary_and_fig3_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("fig3");
+    let out = cli(&[
+        "run",
+        common::paper_scenario("fig3_nominal").to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for col in [
+        "t_s",
+        "z_m",
+        "w_m_s",
+        "q_rad_s",
+        "theta_rad",
+        "z_a_m",
+        "y_r_m",
+        "delta_m",
+    ] {
+        assert!(header.contains(&col), "{col}");
+    }
+    assert_eq!(csv.lines().count(), 4002);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "max_depth_error_m",
+        "max_output_error_m",
+        "max_camber_m",
+        "max_pitch_deg",
+        "max_pitch_rad",
+        "settling_time_s",
+        "final_depth_m",
+        "steady_depth_oscillation_pp_m",
+    ] {
+        assert!(summary[key].is_number(), "{key}");
+    }
+    let png = std::fs::read(out_dir.join("figure.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(png.len() > 20_000, "a drawn figure, not an empty canvas");
+    let svg = std::fs::read_to_string(out_dir.join("figure.svg")).unwrap();
+    for panel in [
+        "(a) output z_a, depth z, reference y_r",
+        "(b) heave velocity and pitch rate",
+        "(c) camber",
+        "(d) pitch angle",
+    ] {
+        assert!(svg.contains(panel), "{panel}");
+    }
+    assert!(svg.contains("camber δ [mm]") && svg.contains("pitch θ [deg]"));
+}
+
+#[test]
+fn paper_runs_all_six_scenarios_and_reports_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = cli(&[
+        "paper",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--scenarios",
+        common::root().join("scenarios/paper").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    for name in [
+        "fig3_nominal",
+        "fig3_slow",
+        "fig4_large",
+        "fig5_plus25",
+        "fig5_minus25",
+        "fig6_waves",
+    ] {
+        assert!(
+            dir.path().join(name).join("summary.json").exists(),
+            "{name}"
+        );
+        assert!(report.contains(&format!("## {name}")), "{name}");
+    }
+    assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
+    assert!(!report.contains("failed"));
+}
+
+#[test]
+fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 50 % camber limit cannot hold the unstable pitch mode: theta runs to its limit.
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[
+            (
+                "\nepsilon = 0.01",
+                "\nepsilon = 0.01\ncamber_limit_m = 0.002",
+            ),
+            ("duration_s = 40.0", "duration_s = 60.0"),
+        ],
+    );
+    let out_dir = dir.path().join("out");
+    let out = cli(&[
+        "run",
+        s.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("t = ") && err.contains("theta="), "{err}");
+    assert!(err.contains("theta_m"), "{err}");
+    let partial = std::fs::read_to_string(out_dir.join("timeseries.partial.csv")).unwrap();
+    assert!(partial.lines().count() > 10);
+}

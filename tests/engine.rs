@@ -1,0 +1,79 @@
+//! The engine on the Fig. 3 closed loop: RK4 and Dormand-Prince against a tight
+//! Dormand-Prince reference, sampling independent of the step, and bit-identical reruns.
+
+mod common;
+
+use diveplane::output::timeseries::to_csv;
+use diveplane::scenario::{Integrator, Scenario};
+use diveplane::sim::{Sample, Tolerances};
+
+fn run_with(integrator: Integrator) -> Vec<Sample> {
+    let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+    s.integrator = integrator;
+    s.run().unwrap().samples
+}
+
+fn max_z_diff(a: &[Sample], b: &[Sample]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            assert_eq!(x.t, y.t, "same sample grid");
+            (x.z - y.z).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rk4_and_dopri_agree_with_a_tight_reference() {
+    let reference = run_with(Integrator::Dopri5(Tolerances {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..Default::default()
+    }));
+    let rk4 = run_with(Integrator::Rk4 { step: 1e-3 });
+    let rk4_coarse = run_with(Integrator::Rk4 { step: 4e-3 });
+    let dopri = run_with(Integrator::Dopri5(Tolerances::default()));
+    let (e_fine, e_coarse) = (
+        max_z_diff(&rk4, &reference),
+        max_z_diff(&rk4_coarse, &reference),
+    );
+    assert!(e_fine < 1e-8, "rk4 1 ms: {e_fine:e}");
+    assert!(max_z_diff(&dopri, &reference) < 1e-6);
+    // Fourth order: 4x the step, about 256x the error.
+    assert!(
+        e_coarse > 30.0 * e_fine,
+        "rk4 order: {e_fine:e} vs {e_coarse:e}"
+    );
+}
+
+#[test]
+fn sampling_does_not_depend_on_the_step() {
+    // A 0.7 ms step does not divide the 10 ms sample interval; samples still land on the grid.
+    let a = run_with(Integrator::Rk4 { step: 7e-4 });
+    assert_eq!(a.len(), 4001);
+    assert!(a
+        .iter()
+        .enumerate()
+        .all(|(k, s)| s.t == (k as f64 * 0.01).min(40.0)));
+}
+
+#[test]
+fn reruns_are_bit_identical() {
+    let s = Scenario::load(&common::paper_scenario("fig6_waves")).unwrap();
+    let (a, b) = (s.run().unwrap(), s.run().unwrap());
+    let bits = |v: &[Sample]| -> Vec<u64> {
+        v.iter()
+            .flat_map(|s| [s.t, s.z, s.w, s.q, s.theta, s.delta, s.z_a, s.s].map(f64::to_bits))
+            .collect()
+    };
+    assert_eq!(bits(&a.samples), bits(&b.samples));
+    assert_eq!(
+        to_csv(&a.samples, 1.0).unwrap(),
+        to_csv(&b.samples, 1.0).unwrap()
+    );
+    assert_eq!(
+        serde_json::to_vec(&a.summary).unwrap(),
+        serde_json::to_vec(&b.summary).unwrap()
+    );
+}

@@ -77,3 +77,46 @@ fn reruns_are_bit_identical() {
         serde_json::to_vec(&b.summary).unwrap()
     );
 }
+
+#[test]
+fn second_order_command_and_sign_switching_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[
+            (
+                "kind = \"fourth_order\"\nlambda_c = 0.45",
+                "kind = \"second_order\"\nzeta = 1.0\nomega_rad_s = 0.6",
+            ),
+            ("switching = \"saturation\"", "switching = \"sign\""),
+        ],
+    );
+    let r = Scenario::load(&s).unwrap().run().unwrap();
+    assert!(
+        (r.summary.final_depth_m - 1.0).abs() < 5e-3,
+        "{}",
+        r.summary.final_depth_m
+    );
+}
+
+#[test]
+fn a_vanishing_b_star_stops_the_run_with_time_and_state() {
+    let dir = tempfile::tempdir().unwrap();
+    // b* varies with the state through the crossflow terms; demanding 99.99999 % of b*(0) trips the guard.
+    let s = common::fig3_with(
+        dir.path(),
+        &common::paper_vehicle(),
+        &[(
+            "\nepsilon = 0.01",
+            "\nepsilon = 0.01\nmin_b_star_fraction = 0.9999999",
+        )],
+    );
+    let err = Scenario::load(&s).unwrap().run().unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("b*(x)") && msg.contains("t = ") && msg.contains("theta="),
+        "{msg}"
+    );
+    assert!(!err.partial.is_empty());
+}

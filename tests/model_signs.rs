@@ -82,3 +82,29 @@ fn fluid_velocity_enters_the_depth_kinematics() {
     );
     assert_eq!(f[0], 0.03);
 }
+
+#[test]
+fn a_station_table_equal_to_the_constant_breadth_gives_the_same_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = common::edited(
+        &common::paper_vehicle(),
+        &[(
+            "breadth = { value = 0.0956,",
+            "stations = { x = [-0.641, -0.2, 0.3, 0.641], b = [0.0956, 0.0956, 0.0956, 0.0956], unit = \"m\", source = \"inferred\" }\n# was: breadth = { value = 0.0956,",
+        )],
+        dir.path(),
+        "table.toml",
+    );
+    let text = std::fs::read_to_string(&table)
+        .unwrap()
+        .replace("# was: breadth", "# breadth");
+    std::fs::write(&table, text).unwrap();
+    let a = model();
+    let b = VehicleModel::new(&VehicleParams::load(&table).unwrap());
+    for x in [[0.0, 0.1, 0.2, 0.05], [1.0, -0.05, 0.3, -0.1]] {
+        let (fa, fb) = (a.drift(x), b.drift(x));
+        for i in 0..4 {
+            assert!((fa[i] - fb[i]).abs() < 1e-12 * fa[i].abs().max(1.0));
+        }
+    }
+}

@@ -77,9 +77,6 @@ pub fn resolve_beside(base_file: &Path, relative: &Path) -> PathBuf {
     if relative.is_absolute() {
         relative.to_path_buf()
     } else {
-        base_file
-            .parent()
-            .unwrap_or_else(|| Path::new("."))
-            .join(relative)
+        base_file.parent().unwrap_or_else(|| Path::new(".")).join(relative)
     }
 }

@@ -14,6 +14,7 @@ pub mod analysis;
 pub mod config;
 pub mod control;
 pub mod disturbance;
+pub mod foils;
 pub mod math;
 pub mod output;
 pub mod scenario;

@@ -3,6 +3,8 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use diveplane::analysis::{analyze, LinearAnalysis};
+use diveplane::control::pitch_model::PitchModel;
+use diveplane::foils::{FlapMode, FoilCoefficientModel, FoilPair};
 use diveplane::output::{self, report};
 use diveplane::scenario::Scenario;
 use diveplane::vehicle::{VehicleModel, VehicleParams, STATE_NAMES};
@@ -30,6 +32,21 @@ enum Command {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        /// Also print the discrete pitch model of Eq. (21)-(33) for the vehicle's foils.
+        #[arg(long)]
+        pitch_model: bool,
+        /// Flapping frequency f (Hz), for --pitch-model.
+        #[arg(long, default_value_t = 5.0)]
+        frequency_hz: f64,
+        /// Operating point St*, for --pitch-model.
+        #[arg(long, default_value_t = 0.25)]
+        st_star: f64,
+        /// Flapping mode, for --pitch-model.
+        #[arg(long, value_enum, default_value_t = Mode::Clapping)]
+        mode: Mode,
+        /// Pitch set point theta* (deg), for --pitch-model.
+        #[arg(long, default_value_t = 0.0)]
+        theta_star_deg: f64,
     },
     /// Simulate one scenario into a folder (timeseries.csv, summary.json, figure.png/svg).
     Run {
@@ -47,6 +64,9 @@ enum Command {
         /// Folder of scenario files.
         #[arg(long, default_value = "scenarios/paper")]
         scenarios: PathBuf,
+        /// Folder of the combined-control scenarios ("Beyond the paper"); skipped if absent.
+        #[arg(long, default_value = "scenarios/combined")]
+        combined: PathBuf,
     },
     /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     Calibrate {
@@ -56,6 +76,21 @@ enum Command {
         #[arg(long, default_value_t = 26.3)]
         target_camber_mm: f64,
     },
+}
+
+/// Flapping mode on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Mode {
+    Clapping,
+    Waving,
+}
+
+/// Options of `analyze --pitch-model`.
+struct PitchOptions {
+    frequency_hz: f64,
+    st_star: f64,
+    mode: FlapMode,
+    theta_star_deg: f64,
 }
 
 fn main() -> ExitCode {
@@ -70,9 +105,33 @@ fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Analyze { vehicle, json } => cmd_analyze(&vehicle, json),
+        Command::Analyze {
+            vehicle,
+            json,
+            pitch_model,
+            frequency_hz,
+            st_star,
+            mode,
+            theta_star_deg,
+        } => {
+            let mode = match mode {
+                Mode::Clapping => FlapMode::Clapping,
+                Mode::Waving => FlapMode::Waving,
+            };
+            let pitch = pitch_model.then_some(PitchOptions {
+                frequency_hz,
+                st_star,
+                mode,
+                theta_star_deg,
+            });
+            cmd_analyze(&vehicle, json, pitch)
+        }
         Command::Run { scenario, out } => cmd_run(&scenario, &out),
-        Command::Paper { out, scenarios } => cmd_paper(&scenarios, &out),
+        Command::Paper {
+            out,
+            scenarios,
+            combined,
+        } => cmd_paper(&scenarios, &combined, &out),
         Command::Calibrate {
             scenario,
             target_camber_mm,
@@ -82,15 +141,12 @@ fn dispatch(cli: Cli) -> Result<()> {
 
 fn load_analysis(vehicle: &Path) -> Result<LinearAnalysis> {
     let params = VehicleParams::load(vehicle)?;
-    analyze(&VehicleModel::new(&params))
-        .with_context(|| format!("{}: linear analysis", vehicle.display()))
+    analyze(&VehicleModel::new(&params)).with_context(|| format!("{}: linear analysis", vehicle.display()))
 }
 
 fn analysis_json(r: &LinearAnalysis) -> serde_json::Value {
     let pairs = |v: &[nalgebra::Complex<f64>]| v.iter().map(|c| [c.re, c.im]).collect::<Vec<_>>();
-    let rows: Vec<Vec<f64>> = (0..4)
-        .map(|i| (0..4).map(|j| r.a[(i, j)]).collect())
-        .collect();
+    let rows: Vec<Vec<f64>> = (0..4).map(|i| (0..4).map(|j| r.a[(i, j)]).collect()).collect();
     let c_tilde: serde_json::Map<String, serde_json::Value> = STATE_NAMES
         .iter()
         .enumerate()
@@ -111,10 +167,54 @@ fn analysis_json(r: &LinearAnalysis) -> serde_json::Value {
     })
 }
 
-fn cmd_analyze(vehicle: &Path, as_json: bool) -> Result<()> {
+fn pitch_model_json(vehicle: &Path, o: &PitchOptions) -> Result<serde_json::Value> {
+    if !(o.frequency_hz > 0.0 && o.frequency_hz.is_finite()) {
+        bail!("--frequency-hz must be positive (T_p = 1/f), got {}", o.frequency_hz);
+    }
+    if !(o.st_star > 0.0 && o.st_star.is_finite()) {
+        bail!("--st-star must be positive, got {}", o.st_star);
+    }
+    let params = VehicleParams::load(vehicle)?;
+    let model = VehicleModel::new(&params);
+    let foils = FoilPair {
+        model: FoilCoefficientModel::from_vehicle(&params, vehicle)?,
+        omega: 2.0 * std::f64::consts::PI * o.frequency_hz,
+        phases: FoilPair::phases_for(o.mode, 0.0),
+        speed: params.reference.speed.value,
+        st_star: o.st_star,
+        st_max: f64::INFINITY,
+        a_max: f64::INFINITY,
+    };
+    let pm = PitchModel::new(&model, &foils, o.theta_star_deg.to_radians());
+    let m2 = |m: &nalgebra::Matrix2<f64>| vec![vec![m[(0, 0)], m[(0, 1)]], vec![m[(1, 0)], m[(1, 1)]]];
+    let d_c: Vec<[f64; 2]> = (0..4)
+        .map(|k| pm.d_c(k, 2000, |_| pm.equilibrium_offset).into())
+        .collect();
+    Ok(json!({
+        "state_order": ["q", "theta_err"],
+        "period_s": pm.period,
+        "st_star": pm.st_star,
+        "theta_star_rad": pm.theta_star,
+        "a_p": m2(&pm.a_p),
+        "a_c": m2(&pm.a_c),
+        "b_c": m2(&pm.b_c),
+        "effectiveness": pm.effectiveness.iter().map(|e| json!({"c0": e.c0, "c1": e.c1, "alpha_rad": e.alpha})).collect::<Vec<_>>(),
+        "equilibrium_offset_rad_s2": pm.equilibrium_offset,
+        "d_c_equilibrium_offset": d_c,
+        "arma": {"a_f1": pm.arma.a_f1, "a_f2": pm.arma.a_f2, "b_f1": pm.arma.b_f1, "b_f2": pm.arma.b_f2},
+        "predictor": {"v": pm.predictor.v, "beta": pm.predictor.beta},
+    }))
+}
+
+fn cmd_analyze(vehicle: &Path, as_json: bool, pitch: Option<PitchOptions>) -> Result<()> {
     let r = load_analysis(vehicle)?;
+    let pitch_json = pitch.as_ref().map(|o| pitch_model_json(vehicle, o)).transpose()?;
     if as_json {
-        println!("{}", serde_json::to_string_pretty(&analysis_json(&r))?);
+        let mut v = analysis_json(&r);
+        if let Some(p) = pitch_json {
+            v["pitch_model"] = p;
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     println!("vehicle: {}", vehicle.display());
@@ -131,10 +231,7 @@ fn cmd_analyze(vehicle: &Path, as_json: bool) -> Result<()> {
     }
     println!(
         "b = [{}]  (per m of camber)",
-        r.b.iter()
-            .map(|v| format!("{v:.6}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        r.b.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(", ")
     );
     let fmt = |v: &[nalgebra::Complex<f64>]| {
         v.iter()
@@ -163,6 +260,12 @@ fn cmd_analyze(vehicle: &Path, as_json: bool) -> Result<()> {
         p[1] / 1.009,
         p[2] / 1.009
     );
+    if let Some(p) = pitch_json {
+        println!(
+            "discrete pitch model (Eq. 21-33):\n{}",
+            serde_json::to_string_pretty(&p)?
+        );
+    }
     Ok(())
 }
 
@@ -173,7 +276,7 @@ fn run_into(scenario: &Scenario, out: &Path) -> Result<diveplane::scenario::RunR
             Ok(result)
         }
         Err(failure) => {
-            let target = scenario.closed_loop.command.target_depth();
+            let target = scenario.target_depth();
             let partial = out.join("timeseries.partial.csv");
             if let Ok(csv) = output::timeseries::to_csv(&failure.partial, target) {
                 let _ = output::write_atomic(&partial, &csv);
@@ -212,35 +315,26 @@ const REPORT_NOTES: &str = r#"## Notes
 - **Waves.** The Section C amplitudes are read as SI (N, N m, m/s), applied beside Z_delta delta in Eq. (1).
 "#;
 
-fn cmd_paper(dir: &Path, out: &Path) -> Result<()> {
+fn scenario_files(dir: &Path, order: &[&str]) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("{}: cannot list scenarios", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
-    files.sort();
-    if files.is_empty() {
-        bail!("{}: no scenario files", dir.display());
-    }
-    let order = [
-        "fig3_nominal",
-        "fig3_slow",
-        "fig4_large",
-        "fig5_plus25",
-        "fig5_minus25",
-        "fig6_waves",
-    ];
     files.sort_by_key(|p| {
-        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-        (
-            order.iter().position(|o| *o == stem).unwrap_or(order.len()),
-            stem.to_string(),
-        )
+        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+        (order.iter().position(|o| *o == stem).unwrap_or(order.len()), stem)
     });
+    Ok(files)
+}
+
+/// Runs every scenario of `files` into `out/<name>/`; returns the report entries and the
+/// first scenario's linear analysis.
+fn run_all(files: &[PathBuf], out: &Path) -> Result<(Vec<report::ReportEntry>, Option<LinearAnalysis>, usize)> {
     let mut entries = Vec::new();
     let mut analysis = None;
     let mut failures = 0;
-    for path in &files {
+    for path in files {
         let scenario = Scenario::load(path)?;
         let name = scenario.file.name.clone();
         eprintln!("running {name} ...");
@@ -259,17 +353,46 @@ fn cmd_paper(dir: &Path, out: &Path) -> Result<()> {
             paper: scenario.file.paper.clone(),
         });
     }
+    Ok((entries, analysis, failures))
+}
+
+fn cmd_paper(dir: &Path, combined_dir: &Path, out: &Path) -> Result<()> {
+    let files = scenario_files(
+        dir,
+        &[
+            "fig3_nominal",
+            "fig3_slow",
+            "fig4_large",
+            "fig5_plus25",
+            "fig5_minus25",
+            "fig6_waves",
+        ],
+    )?;
+    if files.is_empty() {
+        bail!("{}: no scenario files", dir.display());
+    }
+    let (entries, analysis, mut failures) = run_all(&files, out)?;
+    let combined = if combined_dir.is_dir() {
+        let order = [
+            "waves_depth_change",
+            "waves_plus25",
+            "waves_minus25",
+            "pitch_setpoint",
+            "waves_foils_passive",
+        ];
+        let (c, _, f) = run_all(&scenario_files(combined_dir, &order)?, out)?;
+        failures += f;
+        c
+    } else {
+        Vec::new()
+    };
     let analysis = analysis.expect("at least one scenario");
-    let text = report::render(&analysis, &entries, REPORT_NOTES);
+    let text = report::render(&analysis, &entries, &combined, REPORT_NOTES);
     let report_path = out.join("report.md");
-    output::write_atomic(&report_path, text.as_bytes())
-        .with_context(|| report_path.display().to_string())?;
+    output::write_atomic(&report_path, text.as_bytes()).with_context(|| report_path.display().to_string())?;
     println!("{}", report_path.display());
     if failures > 0 {
-        bail!(
-            "{failures} scenario(s) failed; see {}",
-            report_path.display()
-        );
+        bail!("{failures} scenario(s) failed; see {}", report_path.display());
     }
     Ok(())
 }
@@ -289,7 +412,7 @@ fn cmd_calibrate(path: &Path, target_mm: f64) -> Result<()> {
     println!("camber_ref for a {target_mm} mm peak: {calibrated:.6} m");
     println!(
         "implied Z_delta = {:.6} N per m of camber",
-        scenario.closed_loop.plant.z_delta * current / calibrated
+        scenario.plant_model().z_delta * current / calibrated
     );
     Ok(())
 }

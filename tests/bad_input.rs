@@ -12,10 +12,7 @@ fn cli(args: &[&str]) -> (bool, String) {
         .args(args)
         .output()
         .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
 /// Asserts a one-line error mentioning every needle, and no panic.
@@ -30,12 +27,7 @@ fn assert_clean_error(args: &[&str], needles: &[&str]) {
 }
 
 fn run_args<'a>(scenario: &'a Path, out: &'a Path) -> Vec<&'a str> {
-    vec![
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]
+    vec!["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()]
 }
 
 fn bad_vehicle(dir: &Path, from: &str, to: &str) -> std::path::PathBuf {
@@ -70,11 +62,7 @@ fn unknown_field_in_vehicle_and_scenario() {
         "[hydrodynamics]\nz_ww = { value = 1.0, unit = \"-\", source = \"appendix\" }\n",
     );
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_ww"]);
-    let s = common::fig3_with(
-        dir.path(),
-        &common::paper_vehicle(),
-        &[("k1 = 1.0", "k_1 = 1.0")],
-    );
+    let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("k1 = 1.0", "k_1 = 1.0")]);
     let out = dir.path().join("out");
     assert_clean_error(&run_args(&s, &out), &["scenario.toml", "k_1"]);
 }
@@ -88,34 +76,19 @@ fn missing_required_field() {
         "",
     );
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_w"]);
-    let s = common::fig3_with(
-        dir.path(),
-        &common::paper_vehicle(),
-        &[("k2 = 0.0101\n", "")],
-    );
-    assert_clean_error(
-        &run_args(&s, &dir.path().join("out")),
-        &["scenario.toml", "k2"],
-    );
+    let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("k2 = 0.0101\n", "")]);
+    assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "k2"]);
 }
 
 #[test]
 fn non_positive_length_or_speed() {
     let dir = tempfile::tempdir().unwrap();
-    let v = bad_vehicle(
-        dir.path(),
-        "length = { value = 1.282",
-        "length = { value = 0.0",
-    );
+    let v = bad_vehicle(dir.path(), "length = { value = 1.282", "length = { value = 0.0");
     assert_clean_error(
         &["analyze", v.to_str().unwrap()],
         &["vehicle.toml", "reference.length", "positive"],
     );
-    let v = bad_vehicle(
-        dir.path(),
-        "speed = { value = 3.6",
-        "speed = { value = -3.6",
-    );
+    let v = bad_vehicle(dir.path(), "speed = { value = 3.6", "speed = { value = -3.6");
     assert_clean_error(
         &["analyze", v.to_str().unwrap()],
         &["vehicle.toml", "reference.speed", "positive"],
@@ -125,11 +98,7 @@ fn non_positive_length_or_speed() {
 #[test]
 fn nan_coefficient() {
     let dir = tempfile::tempdir().unwrap();
-    let v = bad_vehicle(
-        dir.path(),
-        "m_w = { value = 0.314e-2",
-        "m_w = { value = nan",
-    );
+    let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = nan");
     assert_clean_error(
         &["analyze", v.to_str().unwrap()],
         &["vehicle.toml", "hydrodynamics.m_w", "not finite"],
@@ -188,10 +157,7 @@ fn unknown_plant_coefficient() {
     let s = common::fig3_with(
         dir.path(),
         &common::paper_vehicle(),
-        &[(
-            "[simulation]",
-            "[plant]\nscale = { z_v = 1.1 }\n\n[simulation]",
-        )],
+        &[("[simulation]", "[plant]\nscale = { z_v = 1.1 }\n\n[simulation]")],
     );
     assert_clean_error(
         &run_args(&s, &dir.path().join("out")),
@@ -202,22 +168,11 @@ fn unknown_plant_coefficient() {
 #[test]
 fn vehicle_without_unstable_zero_or_not_controllable() {
     let dir = tempfile::tempdir().unwrap();
-    let v = bad_vehicle(
-        dir.path(),
-        "m_w = { value = 0.314e-2",
-        "m_w = { value = -0.314e-2",
-    );
+    let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = -0.314e-2");
     assert_clean_error(
         &["analyze", v.to_str().unwrap()],
         &["vehicle.toml", "right-half-plane zero"],
     );
-    let v = bad_vehicle(
-        dir.path(),
-        "z_delta = { value = 0.3398",
-        "z_delta = { value = 0.0",
-    );
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "not controllable"],
-    );
+    let v = bad_vehicle(dir.path(), "z_delta = { value = 0.3398", "z_delta = { value = 0.0");
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "not controllable"]);
 }

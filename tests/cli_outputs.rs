@@ -14,17 +14,10 @@ fn cli(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn analyze_json_has_the_documented_keys() {
-    let out = cli(&[
-        "analyze",
-        common::paper_vehicle().to_str().unwrap(),
-        "--json",
-    ]);
+    let out = cli(&["analyze", common::paper_vehicle().to_str().unwrap(), "--json"]);
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(
-        v["state_order"],
-        serde_json::json!(["z", "w", "q", "theta"])
-    );
+    assert_eq!(v["state_order"], serde_json::json!(["z", "w", "q", "theta"]));
     assert_eq!(v["a"].as_array().unwrap().len(), 4);
     assert_eq!(v["b"].as_array().unwrap().len(), 4);
     assert_eq!(v["poles"].as_array().unwrap().len(), 4);
@@ -48,11 +41,7 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
         "--out",
         out_dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     for col in [
@@ -107,11 +96,7 @@ fn paper_runs_all_six_scenarios_and_reports_them() {
         "--scenarios",
         common::root().join("scenarios/paper").to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     for name in [
         "fig3_nominal",
@@ -121,10 +106,7 @@ fn paper_runs_all_six_scenarios_and_reports_them() {
         "fig5_minus25",
         "fig6_waves",
     ] {
-        assert!(
-            dir.path().join(name).join("summary.json").exists(),
-            "{name}"
-        );
+        assert!(dir.path().join(name).join("summary.json").exists(), "{name}");
         assert!(report.contains(&format!("## {name}")), "{name}");
     }
     assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
@@ -139,20 +121,12 @@ fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
         dir.path(),
         &common::paper_vehicle(),
         &[
-            (
-                "\nepsilon = 0.01",
-                "\nepsilon = 0.01\ncamber_limit_m = 0.002",
-            ),
+            ("\nepsilon = 0.01", "\nepsilon = 0.01\ncamber_limit_m = 0.002"),
             ("duration_s = 40.0", "duration_s = 60.0"),
         ],
     );
     let out_dir = dir.path().join("out");
-    let out = cli(&[
-        "run",
-        s.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let out = cli(&["run", s.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(err.contains("t = ") && err.contains("theta="), "{err}");

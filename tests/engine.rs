@@ -34,17 +34,11 @@ fn rk4_and_dopri_agree_with_a_tight_reference() {
     let rk4 = run_with(Integrator::Rk4 { step: 1e-3 });
     let rk4_coarse = run_with(Integrator::Rk4 { step: 4e-3 });
     let dopri = run_with(Integrator::Dopri5(Tolerances::default()));
-    let (e_fine, e_coarse) = (
-        max_z_diff(&rk4, &reference),
-        max_z_diff(&rk4_coarse, &reference),
-    );
+    let (e_fine, e_coarse) = (max_z_diff(&rk4, &reference), max_z_diff(&rk4_coarse, &reference));
     assert!(e_fine < 1e-8, "rk4 1 ms: {e_fine:e}");
     assert!(max_z_diff(&dopri, &reference) < 1e-6);
     // Fourth order: 4x the step, about 256x the error.
-    assert!(
-        e_coarse > 30.0 * e_fine,
-        "rk4 order: {e_fine:e} vs {e_coarse:e}"
-    );
+    assert!(e_coarse > 30.0 * e_fine, "rk4 order: {e_fine:e} vs {e_coarse:e}");
 }
 
 #[test]
@@ -52,10 +46,7 @@ fn sampling_does_not_depend_on_the_step() {
     // A 0.7 ms step does not divide the 10 ms sample interval; samples still land on the grid.
     let a = run_with(Integrator::Rk4 { step: 7e-4 });
     assert_eq!(a.len(), 4001);
-    assert!(a
-        .iter()
-        .enumerate()
-        .all(|(k, s)| s.t == (k as f64 * 0.01).min(40.0)));
+    assert!(a.iter().enumerate().all(|(k, s)| s.t == (k as f64 * 0.01).min(40.0)));
 }
 
 #[test]
@@ -68,10 +59,7 @@ fn reruns_are_bit_identical() {
             .collect()
     };
     assert_eq!(bits(&a.samples), bits(&b.samples));
-    assert_eq!(
-        to_csv(&a.samples, 1.0).unwrap(),
-        to_csv(&b.samples, 1.0).unwrap()
-    );
+    assert_eq!(to_csv(&a.samples, 1.0).unwrap(), to_csv(&b.samples, 1.0).unwrap());
     assert_eq!(
         serde_json::to_vec(&a.summary).unwrap(),
         serde_json::to_vec(&b.summary).unwrap()
@@ -107,10 +95,7 @@ fn a_vanishing_b_star_stops_the_run_with_time_and_state() {
     let s = common::fig3_with(
         dir.path(),
         &common::paper_vehicle(),
-        &[(
-            "\nepsilon = 0.01",
-            "\nepsilon = 0.01\nmin_b_star_fraction = 0.9999999",
-        )],
+        &[("\nepsilon = 0.01", "\nepsilon = 0.01\nmin_b_star_fraction = 0.9999999")],
     );
     let err = Scenario::load(&s).unwrap().run().unwrap_err();
     let msg = err.to_string();

@@ -41,11 +41,7 @@ fn fig3_nominal_meets_the_printed_results() {
         "z_em = {}",
         m.max_depth_error_m
     );
-    assert!(
-        m.max_output_error_m < 1e-4,
-        "xi_1m = {}",
-        m.max_output_error_m
-    );
+    assert!(m.max_output_error_m < 1e-4, "xi_1m = {}", m.max_output_error_m);
     assert!(
         (m.max_pitch_rad / 0.03 - 1.0).abs() < 0.25,
         "pitch = {}",
@@ -53,17 +49,9 @@ fn fig3_nominal_meets_the_printed_results() {
     );
     let ts = m.settling_time_s.expect("settles");
     assert!((14.0..=22.0).contains(&ts), "settling {ts}");
-    assert!(
-        (m.final_depth_m - 1.0).abs() < 1e-3,
-        "final {}",
-        m.final_depth_m
-    );
+    assert!((m.final_depth_m - 1.0).abs() < 1e-3, "final {}", m.final_depth_m);
     // Diving needs nose-down pitch: the peak is negative, as on the Fig. 3 axis.
-    let min_theta = r
-        .samples
-        .iter()
-        .map(|s| s.theta)
-        .fold(f64::INFINITY, f64::min);
+    let min_theta = r.samples.iter().map(|s| s.theta).fold(f64::INFINITY, f64::min);
     assert!((min_theta + m.max_pitch_rad).abs() < 1e-12);
     // Pinned solver statistics: RK4 at 1 ms over 40 s, 4 RHS calls a step plus the first.
     assert_eq!(

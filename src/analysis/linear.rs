@@ -66,10 +66,7 @@ pub struct LinearAnalysis {
 }
 
 fn format_roots(r: &[Complex<f64>]) -> String {
-    let v: Vec<String> = r
-        .iter()
-        .map(|c| format!("{:.4}{:+.4}i", c.re, c.im))
-        .collect();
+    let v: Vec<String> = r.iter().map(|c| format!("{:.4}{:+.4}i", c.re, c.im)).collect();
     format!("[{}]", v.join(", "))
 }
 

@@ -69,9 +69,7 @@ impl CommandGenerator {
     /// The target depth z* (m).
     pub fn target_depth(&self) -> f64 {
         match *self {
-            Self::SecondOrder { target_depth, .. } | Self::FourthOrder { target_depth, .. } => {
-                target_depth
-            }
+            Self::SecondOrder { target_depth, .. } | Self::FourthOrder { target_depth, .. } => target_depth,
         }
     }
 
@@ -145,11 +143,7 @@ mod tests {
             let r = g.reference(t);
             for k in 0..3 {
                 let fd = (b[k] - a[k]) / (2.0 * h);
-                assert!(
-                    (fd - r[k + 1]).abs() < 1e-6,
-                    "{g:?} t={t} k={k}: {fd} vs {}",
-                    r[k + 1]
-                );
+                assert!((fd - r[k + 1]).abs() < 1e-6, "{g:?} t={t} k={k}: {fd} vs {}", r[k + 1]);
             }
         }
     }
@@ -168,8 +162,7 @@ mod tests {
         let (l, t, h) = (0.45, 3.0, 1e-5);
         let r = g.reference(t);
         let y4 = (g.reference(t + h)[3] - g.reference(t - h)[3]) / (2.0 * h);
-        let lhs =
-            y4 + 4.0 * l * r[3] + 6.0 * l * l * r[2] + 4.0 * l.powi(3) * r[1] + l.powi(4) * r[0];
+        let lhs = y4 + 4.0 * l * r[3] + 6.0 * l * l * r[2] + 4.0 * l.powi(3) * r[1] + l.powi(4) * r[0];
         assert!((lhs - l.powi(4)).abs() < 1e-7);
     }
 

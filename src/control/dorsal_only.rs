@@ -75,7 +75,9 @@ impl Default for DorsalOnlyGains {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ControlError {
     /// Pi(s) of Eq. (54) is not Hurwitz.
-    #[error("Pi(s) = s^3 + {l2} s^2 + {l1} s + {l0} is not Hurwitz (need all lambda > 0 and lambda_2 lambda_1 > lambda_0)")]
+    #[error(
+        "Pi(s) = s^3 + {l2} s^2 + {l1} s + {l0} is not Hurwitz (need all lambda > 0 and lambda_2 lambda_1 > lambda_0)"
+    )]
     NotHurwitz {
         /// lambda_0.
         l0: f64,
@@ -95,9 +97,7 @@ pub enum ControlError {
         value: f64,
     },
     /// b*(x) too small to invert.
-    #[error(
-        "|b*(x)| = {b_star:.3e} fell below {threshold:.3e}: the law of Eq. (56) cannot be inverted"
-    )]
+    #[error("|b*(x)| = {b_star:.3e} fell below {threshold:.3e}: the law of Eq. (56) cannot be inverted")]
     BStarTooSmall {
         /// b*(x).
         b_star: f64,
@@ -145,11 +145,7 @@ pub struct DorsalOnlyController {
 impl DorsalOnlyController {
     /// Builds the law from the nominal model and its linear analysis; refuses a
     /// non-Hurwitz Pi(s), epsilon <= 0, or negative gains.
-    pub fn new(
-        model: VehicleModel,
-        analysis: &LinearAnalysis,
-        gains: DorsalOnlyGains,
-    ) -> Result<Self, ControlError> {
+    pub fn new(model: VehicleModel, analysis: &LinearAnalysis, gains: DorsalOnlyGains) -> Result<Self, ControlError> {
         let [l0, l1, l2] = gains.lambda;
         let finite = gains.lambda.iter().all(|v| v.is_finite());
         if !(finite && l0 > 0.0 && l1 > 0.0 && l2 > 0.0 && l2 * l1 > l0) {
@@ -243,12 +239,7 @@ impl DorsalOnlyController {
 
     /// The camber of Eq. (56) at state `x`, integral `∫ (xi_1 - y_r) dt`, and
     /// reference `[y_r, y_r', y_r'', y_r''']`.
-    pub fn camber(
-        &self,
-        x: &[f64; 4],
-        integral: f64,
-        reference: &[f64; 4],
-    ) -> Result<DorsalOutput, ControlError> {
+    pub fn camber(&self, x: &[f64; 4], integral: f64, reference: &[f64; 4]) -> Result<DorsalOutput, ControlError> {
         let lie = self.lie_terms(*x);
         if !(lie.b_star.abs() > self.b_star_threshold) {
             return Err(ControlError::BStarTooSmall {

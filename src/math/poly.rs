@@ -35,9 +35,7 @@ pub fn trim(mut p: Vec<f64>) -> Vec<f64> {
 
 /// Evaluates `p(s)` for complex `s`.
 pub fn eval(p: &[f64], s: Complex<f64>) -> Complex<f64> {
-    p.iter()
-        .rev()
-        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c)
+    p.iter().rev().fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c)
 }
 
 /// All complex roots of `p` (degree >= 1), from the companion matrix.

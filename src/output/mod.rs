@@ -31,7 +31,7 @@ use crate::scenario::{RunResult, Scenario};
 /// Writes `timeseries.csv`, `summary.json` and the scenario's figure into `dir`.
 pub fn write_run(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<(), String> {
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
-    let target = scenario.closed_loop.command.target_depth();
+    let target = scenario.target_depth();
     let csv = timeseries::to_csv(&result.samples, target).map_err(|e| e.to_string())?;
     let csv_path = dir.join("timeseries.csv");
     write_atomic(&csv_path, &csv).map_err(|e| io(&csv_path, e))?;
@@ -44,10 +44,15 @@ pub fn write_run(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<
         .description
         .clone()
         .unwrap_or_else(|| scenario.file.name.clone());
+    if !result.cycles.is_empty() {
+        let cycles_path = dir.join("cycles.csv");
+        let text = timeseries::cycles_csv(&result.cycles).map_err(|e| e.to_string())?;
+        write_atomic(&cycles_path, &text).map_err(|e| io(&cycles_path, e))?;
+    }
     figures::write_figure(
         dir,
         "figure",
         &title,
-        &figures::panels(layout, &result.samples),
+        &figures::panels(layout, &result.samples, &result.cycles),
     )
 }

@@ -1,9 +1,10 @@
 //! `timeseries.csv`: one row per output sample, columns named with their units.
 
+use crate::sim::combined_loop::CycleLog;
 use crate::sim::Sample;
 
 /// Column headers, in order.
-pub const COLUMNS: [&str; 18] = [
+pub const COLUMNS: [&str; 26] = [
     "t_s",
     "z_m",
     "w_m_s",
@@ -16,15 +17,23 @@ pub const COLUMNS: [&str; 18] = [
     "delta_mm",
     "xi1_err_m",
     "z_err_m",
-    "s_m_s2",
+    "s",
     "b_star",
     "f_d_n",
     "m_d_nm",
     "zdot_f_m_s",
     "depth_err_to_target_m",
+    "f_p_n",
+    "m_p_nm",
+    "st1",
+    "st2",
+    "a1_m",
+    "a2_m",
+    "theta_star_rad",
+    "theta_err_rad",
 ];
 
-fn row(s: &Sample, target: f64) -> [f64; 18] {
+fn row(s: &Sample, target: f64) -> [f64; 26] {
     [
         s.t,
         s.z,
@@ -44,6 +53,14 @@ fn row(s: &Sample, target: f64) -> [f64; 18] {
         s.m_d,
         s.zdot_f,
         s.z - target,
+        s.f_p,
+        s.m_p,
+        s.st[0],
+        s.st[1],
+        s.tip[0],
+        s.tip[1],
+        s.theta_star,
+        s.theta - s.theta_star,
     ]
 }
 
@@ -56,6 +73,49 @@ pub fn to_csv(samples: &[Sample], target_depth: f64) -> Result<Vec<u8>, csv::Err
         fields.clear();
         fields.extend(row(s, target_depth).iter().map(|v| v.to_string()));
         w.write_record(&fields)?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}
+
+/// `cycles.csv`: one row per flap cycle with the foil commands, the estimate rho^ and the
+/// one-step prediction error (empty when k = 0).
+pub fn cycles_csv(cycles: &[CycleLog]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec![
+        "k",
+        "t_s",
+        "theta_err_rad",
+        "st1",
+        "st2",
+        "a1_m",
+        "a2_m",
+        "clipped",
+        "prediction_error_rad",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect::<Vec<_>>();
+    header.extend(
+        [
+            "v0", "v1", "v2", "beta0_1", "beta0_2", "beta1_1", "beta1_2", "beta2_1", "beta2_2",
+        ]
+        .map(|n| format!("rho_{n}")),
+    );
+    w.write_record(&header)?;
+    for c in cycles {
+        let mut rec = vec![
+            c.k.to_string(),
+            c.t.to_string(),
+            c.theta_err.to_string(),
+            c.st[0].to_string(),
+            c.st[1].to_string(),
+            c.tip[0].to_string(),
+            c.tip[1].to_string(),
+            u8::from(c.clipped).to_string(),
+            c.prediction_error.map(|e| e.to_string()).unwrap_or_default(),
+        ];
+        rec.extend(c.estimate.iter().map(|v| v.to_string()));
+        w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
 }

@@ -26,6 +26,9 @@ pub struct ScenarioFile {
     /// Optional surface waves.
     #[serde(default)]
     pub waves: Option<WaveSpec>,
+    /// The flapping foils (combined controller only).
+    #[serde(default)]
+    pub foils: Option<FoilsSpec>,
     /// How the simulated plant differs from the nominal model.
     #[serde(default)]
     pub plant: PlantSpec,
@@ -71,34 +74,152 @@ pub enum SwitchingSpec {
     Saturation,
 }
 
-/// The dorsal-only controller of Eq. (56).
+/// Settings of the dorsal-only law of Eq. (56).
 #[derive(Clone, Debug, Deserialize, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
+pub struct DorsalOnlySpec {
+    /// lambda_0 of Pi(s) [1/s³].
+    pub lambda_0: f64,
+    /// lambda_1 [1/s²].
+    pub lambda_1: f64,
+    /// lambda_2 [1/s].
+    pub lambda_2: f64,
+    /// k_1 [1/s].
+    pub k1: f64,
+    /// k_2 [m/s³].
+    pub k2: f64,
+    /// Switching function.
+    pub switching: SwitchingSpec,
+    /// Boundary layer epsilon [m/s²], required with `saturation`.
+    #[serde(default)]
+    pub epsilon: Option<f64>,
+    /// Optional camber limit (m).
+    #[serde(default)]
+    pub camber_limit_m: Option<f64>,
+    /// Stop when |b*| < this fraction of |b*(0)| (default 1e-3).
+    #[serde(default)]
+    pub min_b_star_fraction: Option<f64>,
+}
+
+/// The controller.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ControllerSpec {
-    /// Eq. (44)-(57).
-    DorsalOnly {
-        /// lambda_0 of Pi(s) [1/s³].
-        lambda_0: f64,
-        /// lambda_1 [1/s²].
-        lambda_1: f64,
-        /// lambda_2 [1/s].
-        lambda_2: f64,
-        /// k_1 [1/s].
-        k1: f64,
-        /// k_2 [m/s³].
-        k2: f64,
-        /// Switching function.
-        switching: SwitchingSpec,
-        /// Boundary layer epsilon [m/s²], required with `saturation`.
-        #[serde(default)]
-        epsilon: Option<f64>,
-        /// Optional camber limit (m).
-        #[serde(default)]
-        camber_limit_m: Option<f64>,
-        /// Stop when |b*| < this fraction of |b*(0)| (default 1e-3).
-        #[serde(default)]
-        min_b_star_fraction: Option<f64>,
-    },
+    /// Eq. (44)-(57), caudal fins inactive.
+    DorsalOnly(DorsalOnlySpec),
+    /// Dorsal depth law plus caudal pitch law (Fig. 2).
+    Combined(CombinedSpec),
+}
+
+/// The combined dorsal + caudal controller.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CombinedSpec {
+    /// Pitch set point theta* before any step (deg) (default 0).
+    #[serde(default)]
+    pub theta_star_deg: f64,
+    /// Step added to theta* (deg) (default 0).
+    #[serde(default)]
+    pub theta_step_deg: f64,
+    /// Time of the step (s) (default 0).
+    #[serde(default)]
+    pub theta_step_time_s: f64,
+    /// The dorsal-fin depth law.
+    pub depth: DepthSpec,
+    /// The caudal-foil pitch law.
+    pub pitch: PitchSpec,
+}
+
+/// The depth law of the combined controller.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "law", rename_all = "snake_case")]
+pub enum DepthSpec {
+    /// Eq. (9)-(20).
+    AdaptiveSliding(SlidingSpec),
+    /// Eq. (56) (the baseline that needs no pitch control).
+    DorsalOnly(DorsalOnlySpec),
+}
+
+/// The adaptive sliding-mode depth law of Eq. (9)-(20).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlidingSpec {
+    /// lambda of S = e' + lambda e [1/s].
+    pub lambda: f64,
+    /// mu [1/s].
+    pub mu: f64,
+    /// k_1, the bound on |Delta alpha| [m of camber].
+    pub k1: f64,
+    /// epsilon of K = k_1 + epsilon [m of camber].
+    pub epsilon: f64,
+    /// Boundary layer phi [m/s]: sat(S/phi) instead of sgn(S).
+    #[serde(default)]
+    pub boundary_layer_m_s: Option<f64>,
+    /// L_1 (diagonal) for eta on psi = (w, q, sin theta).
+    pub l1: [f64; 3],
+    /// L_2 for F_d1.
+    pub l2: f64,
+    /// L_3 for F_d2.
+    pub l3: f64,
+    /// The known wave frequency omega_o [rad/s].
+    pub wave_frequency_rad_s: f64,
+    /// Optional camber limit (m).
+    #[serde(default)]
+    pub camber_limit_m: Option<f64>,
+    /// Initial eta^ (default 0).
+    #[serde(default)]
+    pub initial_eta: [f64; 3],
+    /// Initial (F^_d1, F^_d2) (default 0).
+    #[serde(default)]
+    pub initial_fd: [f64; 2],
+}
+
+/// The pitch law of the combined controller.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "law", rename_all = "snake_case")]
+pub enum PitchSpec {
+    /// Foils held at St*: no pitch control.
+    Held,
+    /// Eq. (34)-(38).
+    AdaptivePredictive(PredictiveSpec),
+}
+
+/// The adaptive predictive pitch law of Eq. (34)-(38).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PredictiveSpec {
+    /// a(k) of Eq. (37), in (0, 2).
+    pub a_gain: f64,
+    /// c_1 > 0 of Eq. (37).
+    pub c1: f64,
+    /// lambda_d >= 0 of Eq. (34).
+    pub lambda_d: f64,
+    /// Run the estimator (default true); false keeps the nominal predictor.
+    #[serde(default = "yes")]
+    pub adapt: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The flapping foils as flown (the coefficient model is in the vehicle file).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoilsSpec {
+    /// Flapping frequency f = omega_f / 2 pi (Hz); T_p = 1/f.
+    pub frequency_hz: f64,
+    /// Clapping or waving.
+    pub mode: crate::foils::FlapMode,
+    /// alpha_1 (deg) (default 0).
+    #[serde(default)]
+    pub phase_deg: f64,
+    /// Operating point St*.
+    pub st_star: f64,
+    /// Upper Strouhal limit St_max.
+    pub st_max: f64,
+    /// Upper tip-travel limit A_max (m).
+    pub a_max_m: f64,
 }
 
 /// Initial plant state.
@@ -205,6 +326,8 @@ pub enum FigureLayout {
     Fig5,
     /// Fig. 6: depth error; depth and reference; camber; pitch.
     Fig6,
+    /// Combined control: depth, camber, pitch, St, A, estimates, prediction error.
+    Combined,
 }
 
 /// Figure settings.

@@ -2,6 +2,7 @@
 //! z_em (max depth error), xi_1m (max output error), delta_m (max camber), peak pitch,
 //! settling time, final depth and steady depth oscillation.
 
+use crate::sim::combined_loop::CycleLog;
 use crate::sim::{Sample, StepStats};
 use serde::Serialize;
 
@@ -33,6 +34,12 @@ pub struct Summary {
     pub steady_depth_oscillation_pp_m: f64,
     /// max |theta| over the last 10 s (deg).
     pub steady_pitch_amplitude_deg: f64,
+    /// Mean of theta - theta* over the last 10 s (deg): the steady pitch offset.
+    pub steady_pitch_offset_deg: f64,
+    /// RMS of theta - theta* over the second half of the run (deg).
+    pub pitch_rms_after_deg: f64,
+    /// RMS of z - y_r over the second half of the run (m).
+    pub depth_rms_after_m: f64,
     /// Target depth z* (m).
     pub target_depth_m: f64,
     /// Run duration (s).
@@ -43,6 +50,58 @@ pub struct Summary {
     pub steps_accepted: u64,
     /// Rejected steps.
     pub steps_rejected: u64,
+    /// Metrics of the caudal foils (combined controller only).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub combined: Option<CombinedMetrics>,
+}
+
+/// Metrics of the foils and the adaptive laws.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CombinedMetrics {
+    /// Smallest St of either foil over the run.
+    pub strouhal_min: f64,
+    /// Largest St of either foil over the run.
+    pub strouhal_max: f64,
+    /// Cycles on which a limit clipped the request.
+    pub clip_count: usize,
+    /// Largest |estimate| of any adapted parameter (eta^, F^_d, rho^).
+    pub estimate_max_abs: f64,
+    /// Flap cycles run.
+    pub cycles: usize,
+    /// Mean theta~(k) at the cycle instants k T_p over the last 10 s (deg): what the
+    /// one-step-ahead law regulates (the continuous mean also carries the flap ripple).
+    pub steady_pitch_offset_sampled_deg: Option<f64>,
+    /// Mean |one-step prediction error| over the first quarter of the cycles (rad).
+    pub prediction_error_first_quarter_rad: Option<f64>,
+    /// Mean |one-step prediction error| over the last quarter of the cycles (rad).
+    pub prediction_error_last_quarter_rad: Option<f64>,
+}
+
+impl CombinedMetrics {
+    /// From the samples, the per-cycle log, and the loop's counters.
+    pub fn new(samples: &[Sample], cycles: &[CycleLog], clip_count: usize, estimate_max_abs: f64) -> Self {
+        let st = samples.iter().flat_map(|s| s.st);
+        let (lo, hi) = st.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let errors: Vec<f64> = cycles.iter().filter_map(|c| c.prediction_error.map(f64::abs)).collect();
+        let quarter = errors.len() / 4;
+        let t_end = samples.last().map_or(0.0, |s| s.t);
+        let tail: Vec<f64> = cycles
+            .iter()
+            .filter(|c| c.t >= t_end - STEADY_WINDOW_S)
+            .map(|c| c.theta_err)
+            .collect();
+        let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        Self {
+            strouhal_min: lo,
+            strouhal_max: hi,
+            clip_count,
+            estimate_max_abs,
+            cycles: cycles.len(),
+            steady_pitch_offset_sampled_deg: mean(&tail).map(f64::to_degrees),
+            prediction_error_first_quarter_rad: mean(&errors[..quarter]),
+            prediction_error_last_quarter_rad: mean(&errors[errors.len() - quarter..]),
+        }
+    }
 }
 
 fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
@@ -54,24 +113,24 @@ impl Summary {
     pub fn from_samples(samples: &[Sample], target_depth: f64, stats: StepStats) -> Self {
         let last = samples.last().copied().unwrap_or_default();
         let band = SETTLING_BAND * target_depth.abs();
-        let settling_time_s = match samples
-            .iter()
-            .rposition(|s| (s.z - target_depth).abs() > band)
-        {
+        let settling_time_s = match samples.iter().rposition(|s| (s.z - target_depth).abs() > band) {
             None => Some(samples.first().map_or(0.0, |s| s.t)),
             Some(i) if i + 1 < samples.len() => Some(samples[i + 1].t),
             Some(_) => None,
         };
-        let tail: Vec<&Sample> = samples
-            .iter()
-            .filter(|s| s.t >= last.t - STEADY_WINDOW_S)
-            .collect();
-        let (lo, hi) = tail
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                (lo.min(s.z), hi.max(s.z))
-            });
+        let tail: Vec<&Sample> = samples.iter().filter(|s| s.t >= last.t - STEADY_WINDOW_S).collect();
+        let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.z), hi.max(s.z))
+        });
         let max_pitch_rad = max_abs(samples, |s| s.theta);
+        let second_half: Vec<&Sample> = samples.iter().filter(|s| s.t >= 0.5 * last.t).collect();
+        let rms = |f: &dyn Fn(&Sample) -> f64| {
+            if second_half.is_empty() {
+                0.0
+            } else {
+                (second_half.iter().map(|s| f(s).powi(2)).sum::<f64>() / second_half.len() as f64).sqrt()
+            }
+        };
         let max_camber_m = max_abs(samples, |s| s.delta);
         Self {
             max_depth_error_m: max_abs(samples, |s| s.z - s.y_r),
@@ -83,16 +142,20 @@ impl Summary {
             settling_time_s,
             final_depth_m: last.z,
             steady_depth_oscillation_pp_m: if tail.is_empty() { 0.0 } else { hi - lo },
-            steady_pitch_amplitude_deg: tail
-                .iter()
-                .map(|s| s.theta.abs())
-                .fold(0.0, f64::max)
-                .to_degrees(),
+            steady_pitch_amplitude_deg: tail.iter().map(|s| s.theta.abs()).fold(0.0, f64::max).to_degrees(),
+            steady_pitch_offset_deg: if tail.is_empty() {
+                0.0
+            } else {
+                (tail.iter().map(|s| s.theta - s.theta_star).sum::<f64>() / tail.len() as f64).to_degrees()
+            },
+            pitch_rms_after_deg: rms(&|s| s.theta - s.theta_star).to_degrees(),
+            depth_rms_after_m: rms(&|s| s.z - s.y_r),
             target_depth_m: target_depth,
             duration_s: last.t,
             rhs_evals: stats.rhs_evals,
             steps_accepted: stats.accepted,
             steps_rejected: stats.rejected,
+            combined: None,
         }
     }
 
@@ -125,10 +188,7 @@ impl Summary {
                 "steady_depth_oscillation_pp_m",
                 Some(self.steady_depth_oscillation_pp_m),
             ),
-            (
-                "steady_pitch_amplitude_deg",
-                Some(self.steady_pitch_amplitude_deg),
-            ),
+            ("steady_pitch_amplitude_deg", Some(self.steady_pitch_amplitude_deg)),
         ]
     }
 }

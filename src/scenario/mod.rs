@@ -1,4 +1,4 @@
-//! Scenarios: a file names a vehicle, a command, a controller, waves, a plant
+//! Scenarios: a file names a vehicle, a command, a controller, waves, foils, a plant
 //! perturbation and integrator settings; [`Scenario::load`] validates all of it
 //! and [`Scenario::run`] simulates it.
 
@@ -6,17 +6,18 @@ mod file;
 mod metrics;
 
 pub use file::*;
-pub use metrics::Summary;
+pub use metrics::{CombinedMetrics, Summary};
 
 use crate::analysis::{analyze, LinearAnalysis};
 use crate::config::{load_toml, resolve_beside, ConfigError};
-use crate::control::{
-    CommandGenerator, ControlError, DorsalOnlyController, DorsalOnlyGains, Switching,
-};
+use crate::control::adaptive_predictive::{AdaptivePredictive, PredictiveSettings};
+use crate::control::adaptive_sliding::{AdaptiveSliding, SlidingGains};
+use crate::control::pitch_model::PitchModel;
+use crate::control::{CommandGenerator, ControlError, DorsalOnlyController, DorsalOnlyGains, Switching};
 use crate::disturbance::WaveDisturbance;
-use crate::sim::{
-    DormandPrince, DorsalLoop, Rk4, Sample, Sampling, SimError, StepStats, Tolerances,
-};
+use crate::foils::{FoilCoefficientModel, FoilPair};
+use crate::sim::combined_loop::{CombinedLoop, CycleLog, DepthLaw, PitchLaw, PitchSetpoint};
+use crate::sim::{DormandPrince, DorsalLoop, Rk4, Sample, Sampling, SimError, StepStats, Tolerances};
 use crate::vehicle::{VehicleModel, VehicleParams};
 use std::path::{Path, PathBuf};
 
@@ -32,6 +33,16 @@ pub enum Integrator {
     Dopri5(Tolerances),
 }
 
+/// The closed loop a scenario simulates.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per scenario, never in a hot collection
+pub enum ClosedLoop {
+    /// The paper's simulations: dorsal-only law, caudal fins inactive.
+    DorsalOnly(DorsalLoop),
+    /// Dorsal depth law plus caudal pitch law.
+    Combined(CombinedLoop),
+}
+
 /// A validated, ready-to-run scenario.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -45,8 +56,10 @@ pub struct Scenario {
     pub plant: VehicleParams,
     /// Linear analysis of the nominal model.
     pub analysis: LinearAnalysis,
+    /// The discrete pitch model of the nominal vehicle (combined controller only).
+    pub pitch_model: Option<PitchModel>,
     /// The closed loop.
-    pub closed_loop: DorsalLoop,
+    pub closed_loop: ClosedLoop,
     /// Initial plant state.
     pub initial: [f64; 4],
     /// Output sampling.
@@ -60,6 +73,8 @@ pub struct Scenario {
 pub struct RunResult {
     /// Samples on the output grid.
     pub samples: Vec<Sample>,
+    /// One entry per flap cycle (combined controller with active foils).
+    pub cycles: Vec<CycleLog>,
     /// Integrator counters.
     pub stats: StepStats,
     /// Metrics.
@@ -80,11 +95,7 @@ fn finite(path: &Path, field: &str, v: f64) -> Result<f64, ConfigError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ConfigError::invalid(
-            path,
-            field,
-            format!("value {v} is not finite"),
-        ))
+        Err(ConfigError::invalid(path, field, format!("value {v} is not finite")))
     }
 }
 
@@ -92,11 +103,7 @@ fn positive(path: &Path, field: &str, v: f64) -> Result<f64, ConfigError> {
     if v > 0.0 && v.is_finite() {
         Ok(v)
     } else {
-        Err(ConfigError::invalid(
-            path,
-            field,
-            format!("must be positive, got {v}"),
-        ))
+        Err(ConfigError::invalid(path, field, format!("must be positive, got {v}")))
     }
 }
 
@@ -114,8 +121,8 @@ impl Scenario {
         let plant = nominal.scaled(&file.plant.scale, path, "plant.scale")?;
         let nominal_model = VehicleModel::new(&nominal);
         let plant_model = VehicleModel::new(&plant);
-        let analysis = analyze(&nominal_model)
-            .map_err(|e| ConfigError::invalid(&vehicle_path, "hydrodynamics", e.to_string()))?;
+        let analysis =
+            analyze(&nominal_model).map_err(|e| ConfigError::invalid(&vehicle_path, "hydrodynamics", e.to_string()))?;
 
         let i = &file.initial;
         let initial = [
@@ -144,12 +151,108 @@ impl Scenario {
                 target_depth: finite(path, "command.target_depth_m", target_depth_m)?,
             },
         };
-        let controller = Self::build_controller(path, &file.controller, nominal_model, &analysis)?;
-        let waves = file
-            .waves
-            .as_ref()
-            .map(|w| Self::build_waves(path, w))
-            .transpose()?;
+        let waves = file.waves.as_ref().map(|w| Self::build_waves(path, w)).transpose()?;
+        let mut pitch_model = None;
+        let closed_loop = match &file.controller {
+            ControllerSpec::DorsalOnly(spec) => {
+                if file.foils.is_some() {
+                    return Err(ConfigError::invalid(path, "foils", "the dorsal-only controller keeps the caudal fins inactive; remove [foils] or use kind = \"combined\""));
+                }
+                let controller = Self::dorsal_only(path, "controller", spec, nominal_model, &analysis)?;
+                ClosedLoop::DorsalOnly(DorsalLoop {
+                    plant: plant_model,
+                    controller,
+                    command,
+                    waves,
+                })
+            }
+            ControllerSpec::Combined(spec) => {
+                let foils_spec = file.foils.as_ref().ok_or_else(|| {
+                    ConfigError::invalid(path, "foils", "missing: the combined controller needs [foils]")
+                })?;
+                let coefficients = FoilCoefficientModel::from_vehicle(&nominal, &vehicle_path)?;
+                let foils = Self::build_foils(path, foils_spec, coefficients, nominal.reference.speed.value)?;
+                let setpoint = PitchSetpoint {
+                    initial: finite(path, "controller.theta_star_deg", spec.theta_star_deg)?.to_radians(),
+                    step: finite(path, "controller.theta_step_deg", spec.theta_step_deg)?.to_radians(),
+                    step_time: finite(path, "controller.theta_step_time_s", spec.theta_step_time_s)?,
+                };
+                let model = PitchModel::new(&nominal_model, &foils, setpoint.initial);
+                let pitch = match &spec.pitch {
+                    PitchSpec::Held => PitchLaw::Held,
+                    PitchSpec::AdaptivePredictive(p) => {
+                        let settings = PredictiveSettings {
+                            a_gain: p.a_gain,
+                            c1: p.c1,
+                            lambda_d: p.lambda_d,
+                            adapt: p.adapt,
+                        };
+                        let ctrl = AdaptivePredictive::new(settings, &model.predictor).map_err(|e| {
+                            let field = match e {
+                                crate::control::adaptive_predictive::PredictiveError::AGain(_) => "a_gain",
+                                crate::control::adaptive_predictive::PredictiveError::C1(_) => "c1",
+                                crate::control::adaptive_predictive::PredictiveError::LambdaD(_) => "lambda_d",
+                            };
+                            ConfigError::invalid(path, format!("controller.pitch.{field}"), e.to_string())
+                        })?;
+                        PitchLaw::AdaptivePredictive(ctrl)
+                    }
+                };
+                let (depth, estimates) = match &spec.depth {
+                    DepthSpec::DorsalOnly(d) => (
+                        DepthLaw::DorsalOnly(Self::dorsal_only(
+                            path,
+                            "controller.depth",
+                            d,
+                            nominal_model,
+                            &analysis,
+                        )?),
+                        [0.0; 5],
+                    ),
+                    DepthSpec::AdaptiveSliding(d) => {
+                        let gains = SlidingGains {
+                            lambda: d.lambda,
+                            mu: d.mu,
+                            k1: d.k1,
+                            epsilon: d.epsilon,
+                            boundary_layer: d.boundary_layer_m_s,
+                            l1: d.l1,
+                            l2: d.l2,
+                            l3: d.l3,
+                            omega_o: d.wave_frequency_rad_s,
+                            camber_limit: d.camber_limit_m,
+                        };
+                        let law = AdaptiveSliding::new(nominal_model, gains).map_err(|e| {
+                            let field = match e.name {
+                                "boundary_layer" => "boundary_layer_m_s",
+                                "camber_limit" => "camber_limit_m",
+                                n => n,
+                            };
+                            ConfigError::invalid(path, format!("controller.depth.{field}"), e.to_string())
+                        })?;
+                        let e = [
+                            d.initial_eta[0],
+                            d.initial_eta[1],
+                            d.initial_eta[2],
+                            d.initial_fd[0],
+                            d.initial_fd[1],
+                        ];
+                        (DepthLaw::AdaptiveSliding(law), e)
+                    }
+                };
+                pitch_model = Some(model);
+                ClosedLoop::Combined(CombinedLoop::new(
+                    plant_model,
+                    depth,
+                    pitch,
+                    foils,
+                    command,
+                    waves,
+                    setpoint,
+                    estimates,
+                ))
+            }
+        };
         let s = &file.simulation;
         let sampling = Sampling {
             t_end: positive(path, "simulation.duration_s", s.duration_s)?,
@@ -164,11 +267,7 @@ impl Scenario {
                 Integrator::Dopri5(Tolerances {
                     rtol: positive(path, "simulation.rtol", s.rtol.unwrap_or(d.rtol))?,
                     atol: positive(path, "simulation.atol", s.atol.unwrap_or(d.atol))?,
-                    h_max: positive(
-                        path,
-                        "simulation.max_step_s",
-                        s.max_step_s.unwrap_or(d.h_max),
-                    )?,
+                    h_max: positive(path, "simulation.max_step_s", s.max_step_s.unwrap_or(d.h_max))?,
                     h_min: d.h_min,
                 })
             }
@@ -178,12 +277,8 @@ impl Scenario {
             nominal,
             plant,
             analysis,
-            closed_loop: DorsalLoop {
-                plant: plant_model,
-                controller,
-                command,
-                waves,
-            },
+            pitch_model,
+            closed_loop,
             initial,
             sampling,
             integrator,
@@ -191,56 +286,107 @@ impl Scenario {
         })
     }
 
-    fn build_controller(
+    /// The target depth z* (m).
+    pub fn target_depth(&self) -> f64 {
+        match &self.closed_loop {
+            ClosedLoop::DorsalOnly(l) => l.command.target_depth(),
+            ClosedLoop::Combined(l) => l.command.target_depth(),
+        }
+    }
+
+    /// The simulated plant.
+    pub fn plant_model(&self) -> &VehicleModel {
+        match &self.closed_loop {
+            ClosedLoop::DorsalOnly(l) => &l.plant,
+            ClosedLoop::Combined(l) => &l.plant,
+        }
+    }
+
+    fn dorsal_only(
         path: &Path,
-        spec: &ControllerSpec,
+        prefix: &str,
+        spec: &DorsalOnlySpec,
         model: VehicleModel,
         analysis: &LinearAnalysis,
     ) -> Result<DorsalOnlyController, ConfigError> {
-        let ControllerSpec::DorsalOnly {
-            lambda_0,
-            lambda_1,
-            lambda_2,
-            k1,
-            k2,
-            switching,
-            epsilon,
-            camber_limit_m,
-            min_b_star_fraction,
-        } = *spec;
-        let switching = match (switching, epsilon) {
+        let switching = match (spec.switching, spec.epsilon) {
             (SwitchingSpec::Sign, _) => Switching::Sign,
             (SwitchingSpec::Saturation, Some(epsilon)) => Switching::Saturation { epsilon },
             (SwitchingSpec::Saturation, None) => {
                 return Err(ConfigError::invalid(
                     path,
-                    "controller.epsilon",
+                    format!("{prefix}.epsilon"),
                     "missing: `saturation` needs epsilon > 0",
                 ))
             }
         };
         let gains = DorsalOnlyGains {
-            lambda: [lambda_0, lambda_1, lambda_2],
-            k1,
-            k2,
+            lambda: [spec.lambda_0, spec.lambda_1, spec.lambda_2],
+            k1: spec.k1,
+            k2: spec.k2,
             switching,
-            camber_limit: camber_limit_m,
-            min_b_star_fraction: min_b_star_fraction
+            camber_limit: spec.camber_limit_m,
+            min_b_star_fraction: spec
+                .min_b_star_fraction
                 .unwrap_or(DorsalOnlyGains::default().min_b_star_fraction),
         };
         DorsalOnlyController::new(model, analysis, gains).map_err(|e| {
             let field = match &e {
-                ControlError::NotHurwitz { .. } => {
-                    "controller.lambda_0/lambda_1/lambda_2".to_string()
-                }
+                ControlError::NotHurwitz { .. } => format!("{prefix}.lambda_0/lambda_1/lambda_2"),
                 ControlError::BadGain { name, .. } => match *name {
-                    "camber_limit" => "controller.camber_limit_m".to_string(),
-                    n => format!("controller.{n}"),
+                    "camber_limit" => format!("{prefix}.camber_limit_m"),
+                    n => format!("{prefix}.{n}"),
                 },
-                ControlError::BStarTooSmall { .. } => "controller".to_string(),
+                ControlError::BStarTooSmall { .. } => prefix.to_string(),
             };
             ConfigError::invalid(path, field, e.to_string())
         })
+    }
+
+    fn build_foils(
+        path: &Path,
+        spec: &FoilsSpec,
+        model: FoilCoefficientModel,
+        speed: f64,
+    ) -> Result<FoilPair, ConfigError> {
+        let f = positive(path, "foils.frequency_hz", spec.frequency_hz)?;
+        let st_max = positive(path, "foils.st_max", spec.st_max)?;
+        let a_max = positive(path, "foils.a_max_m", spec.a_max_m)?;
+        let st_star = positive(path, "foils.st_star", spec.st_star)?;
+        if st_star > st_max {
+            return Err(ConfigError::invalid(
+                path,
+                "foils.st_star",
+                format!("must not exceed st_max = {st_max}"),
+            ));
+        }
+        let pair = FoilPair {
+            model,
+            omega: 2.0 * std::f64::consts::PI * f,
+            phases: FoilPair::phases_for(spec.mode, finite(path, "foils.phase_deg", spec.phase_deg)?.to_radians()),
+            speed,
+            st_star,
+            st_max,
+            a_max,
+        };
+        if pair.tip_travel(st_star) > a_max {
+            return Err(ConfigError::invalid(
+                path,
+                "foils.a_max_m",
+                format!("the operating point needs A* = {:.4} m", pair.tip_travel(st_star)),
+            ));
+        }
+        if let FoilCoefficientModel::Tabulated(t) = &pair.model {
+            let (lo, hi) = t.range();
+            if st_max > hi || lo > 0.0 {
+                return Err(ConfigError::invalid(
+                    path,
+                    "foils.st_max",
+                    format!("the foil table covers St {lo}..{hi}; it must cover 0..st_max = {st_max}"),
+                ));
+            }
+        }
+        Ok(pair)
     }
 
     fn build_waves(path: &Path, w: &WaveSpec) -> Result<WaveDisturbance, ConfigError> {
@@ -252,33 +398,38 @@ impl Scenario {
             force_phase: f("force_phase_deg", w.force_phase_deg)?.to_radians(),
             moment_amplitude: f("moment_amplitude_nm", w.moment_amplitude_nm)?,
             moment_phase: f("moment_phase_deg", w.moment_phase_deg)?.to_radians(),
-            fluid_velocity_amplitude: f(
-                "fluid_velocity_amplitude_m_s",
-                w.fluid_velocity_amplitude_m_s,
-            )?,
-            fluid_velocity_phase: f("fluid_velocity_phase_deg", w.fluid_velocity_phase_deg)?
-                .to_radians(),
+            fluid_velocity_amplitude: f("fluid_velocity_amplitude_m_s", w.fluid_velocity_amplitude_m_s)?,
+            fluid_velocity_phase: f("fluid_velocity_phase_deg", w.fluid_velocity_phase_deg)?.to_radians(),
         })
     }
 
     /// Simulates the scenario.
     pub fn run(&self) -> Result<RunResult, RunFailure> {
-        let (samples, outcome) = match self.integrator {
-            Integrator::Rk4 { step } => {
-                self.closed_loop
-                    .run(&mut Rk4::new(step), self.initial, self.sampling)
+        let target = self.target_depth();
+        let (samples, cycles, combined, outcome) = match &self.closed_loop {
+            ClosedLoop::DorsalOnly(l) => {
+                let (samples, outcome) = match self.integrator {
+                    Integrator::Rk4 { step } => l.run(&mut Rk4::new(step), self.initial, self.sampling),
+                    Integrator::Dopri5(tol) => l.run(&mut DormandPrince::new(tol), self.initial, self.sampling),
+                };
+                (samples, Vec::new(), None, outcome)
             }
-            Integrator::Dopri5(tol) => {
-                self.closed_loop
-                    .run(&mut DormandPrince::new(tol), self.initial, self.sampling)
+            ClosedLoop::Combined(l) => {
+                let run = match self.integrator {
+                    Integrator::Rk4 { step } => l.run(&mut Rk4::new(step), self.initial, self.sampling),
+                    Integrator::Dopri5(tol) => l.run(&mut DormandPrince::new(tol), self.initial, self.sampling),
+                };
+                let metrics = CombinedMetrics::new(&run.samples, &run.cycles, run.clip_count, run.estimate_max_abs);
+                (run.samples, run.cycles, Some(metrics), run.outcome)
             }
         };
         match outcome {
             Ok(stats) => {
-                let summary =
-                    Summary::from_samples(&samples, self.closed_loop.command.target_depth(), stats);
+                let mut summary = Summary::from_samples(&samples, target, stats);
+                summary.combined = combined;
                 Ok(RunResult {
                     samples,
+                    cycles,
                     stats,
                     summary,
                 })

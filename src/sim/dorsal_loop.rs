@@ -44,6 +44,16 @@ pub struct Sample {
     pub m_d: f64,
     /// Fluid vertical velocity [m/s].
     pub zdot_f: f64,
+    /// Foil normal force f_p (N).
+    pub f_p: f64,
+    /// Foil moment m_p (N m).
+    pub m_p: f64,
+    /// Strouhal numbers of the two foils.
+    pub st: [f64; 2],
+    /// Tip travels A_1, A_2 (m).
+    pub tip: [f64; 2],
+    /// Pitch set point theta* (rad).
+    pub theta_star: f64,
 }
 
 /// Everything one closed-loop run needs.
@@ -88,6 +98,7 @@ impl DorsalLoop {
             f_d: d.heave,
             m_d: d.pitch,
             zdot_f: d.zdot_fluid,
+            ..Sample::default()
         })
     }
 
@@ -105,13 +116,14 @@ impl DorsalLoop {
         sampling: Sampling,
     ) -> (Vec<Sample>, Result<StepStats, SimError>) {
         let mut samples = Vec::with_capacity(sampling.count());
+        let mut sys = self.clone();
         let outcome = integrate(
-            self,
+            &mut sys,
             stepper,
             Self::initial_state(initial),
             sampling,
-            |t, x| {
-                samples.push(self.sample(t, x)?);
+            |sys, t, x| {
+                samples.push(sys.sample(t, x)?);
                 Ok(())
             },
         );
@@ -121,25 +133,13 @@ impl DorsalLoop {
 
 impl OdeSystem<LOOP_STATES> for DorsalLoop {
     type Fault = ControlError;
-    fn rhs(
-        &self,
-        t: f64,
-        x: &SVector<f64, LOOP_STATES>,
-    ) -> Result<SVector<f64, LOOP_STATES>, ControlError> {
+    fn rhs(&self, t: f64, x: &SVector<f64, LOOP_STATES>) -> Result<SVector<f64, LOOP_STATES>, ControlError> {
         let p = Self::split(x);
         let r = self.command.reference(t);
         let out = self.controller.camber(&p, x[4], &r)?;
-        let forcing = self
-            .plant
-            .camber_forcing(out.delta, self.disturbance(t, p[0]));
+        let forcing = self.plant.camber_forcing(out.delta, self.disturbance(t, p[0]));
         let d = self.plant.rhs(p, forcing);
-        Ok(SVector::from([
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            out.lie.xi[0] - r[0],
-        ]))
+        Ok(SVector::from([d[0], d[1], d[2], d[3], out.lie.xi[0] - r[0]]))
     }
 }
 

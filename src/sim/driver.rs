@@ -61,12 +61,22 @@ pub fn format_state<const N: usize>(names: &[&str; N], x: &SVector<f64, N>) -> S
     format!("[{}]", parts.join(", "))
 }
 
-/// What the loop needs to know about a system beyond its right-hand side.
+/// What the loop needs to know about a system beyond its right-hand side: names,
+/// validity, and discrete events (e.g. flap-cycle boundaries) on which steps end.
 pub trait Monitored<const N: usize>: OdeSystem<N> {
     /// State names, for messages.
     fn state_names(&self) -> &[&'static str; N];
     /// `Some(reason)` when the state has left the model's validity range.
     fn out_of_range(&self, x: &SVector<f64, N>) -> Option<String>;
+    /// Time of the next unhandled event (s), if any. Steps end exactly there.
+    fn next_event(&self) -> Option<f64> {
+        None
+    }
+    /// Handles the event due at `t` (updates discrete state); the loop then
+    /// re-evaluates the derivative, since the right-hand side may have changed.
+    fn on_event(&mut self, _t: f64, _x: &SVector<f64, N>) -> Result<(), Self::Fault> {
+        Ok(())
+    }
 }
 
 /// Output sampling: every `dt` seconds from 0 to `t_end`, both included.
@@ -89,14 +99,14 @@ impl Sampling {
     }
 }
 
-/// Integrates `sys` from `x0` at t = 0 to `sampling.t_end`, calling `observe(t, x)`
-/// at every sample time. Returns the stepper's counters.
+/// Integrates `sys` from `x0` at t = 0 to `sampling.t_end`, calling `observe(sys, t, x)`
+/// at every sample time (after any event due then). Returns the stepper's counters.
 pub fn integrate<S, St, const N: usize>(
-    sys: &S,
+    sys: &mut S,
     stepper: &mut St,
     x0: SVector<f64, N>,
     sampling: Sampling,
-    mut observe: impl FnMut(f64, &SVector<f64, N>) -> Result<(), S::Fault>,
+    mut observe: impl FnMut(&S, f64, &SVector<f64, N>) -> Result<(), S::Fault>,
 ) -> Result<StepStats, SimError>
 where
     S: Monitored<N>,
@@ -108,29 +118,32 @@ where
             sampling.t_end, sampling.dt
         )));
     }
-    let names = sys.state_names();
+    let names = *sys.state_names();
     let fault = |t: f64, x: &SVector<f64, N>, f: S::Fault| SimError::Fault {
         t,
-        state: format_state(names, x),
+        state: format_state(&names, x),
         message: f.to_string(),
     };
     let (mut t, mut x) = (0.0, x0);
+    // Events due at the start (e.g. the first flap cycle) come before the first derivative.
+    while let Some(te) = sys.next_event().filter(|&te| te <= t) {
+        sys.on_event(te, &x).map_err(|e| fault(te, &x, e))?;
+    }
     let mut f = sys.rhs(t, &x).map_err(|e| fault(t, &x, e))?;
     stepper.count_eval();
-    observe(t, &x).map_err(|e| fault(t, &x, e))?;
+    observe(sys, t, &x).map_err(|e| fault(t, &x, e))?;
     let n_samples = sampling.count();
     let mut next = 1;
     while t < sampling.t_end {
-        let step = stepper
-            .step(sys, t, &x, &f, sampling.t_end)
-            .map_err(|e| match e {
-                StepError::Fault { t: tf, fault: fl } => fault(tf, &x, fl),
-                StepError::StepSizeTooSmall { t, h } => SimError::StepSizeTooSmall {
-                    t,
-                    h,
-                    state: format_state(names, &x),
-                },
-            })?;
+        let t_max = sys.next_event().map_or(sampling.t_end, |te| te.min(sampling.t_end));
+        let mut step = stepper.step(sys, t, &x, &f, t_max).map_err(|e| match e {
+            StepError::Fault { t: tf, fault: fl } => fault(tf, &x, fl),
+            StepError::StepSizeTooSmall { t, h } => SimError::StepSizeTooSmall {
+                t,
+                h,
+                state: format_state(&names, &x),
+            },
+        })?;
         let bad = if step.x.iter().all(|v| v.is_finite()) {
             sys.out_of_range(&step.x)
         } else {
@@ -139,18 +152,29 @@ where
         if let Some(reason) = bad {
             return Err(SimError::Diverged {
                 t: step.t,
-                state: format_state(names, &step.x),
+                state: format_state(&names, &step.x),
                 reason,
             });
+        }
+        // Samples inside the step use the derivative before any event at its end.
+        let before = step;
+        let mut handled = false;
+        while let Some(te) = sys.next_event().filter(|&te| te <= step.t) {
+            sys.on_event(te, &step.x).map_err(|e| fault(te, &step.x, e))?;
+            handled = true;
+        }
+        if handled {
+            step.f = sys.rhs(step.t, &step.x).map_err(|e| fault(step.t, &step.x, e))?;
+            stepper.count_eval();
         }
         while next < n_samples && sampling.time(next) <= step.t {
             let ts = sampling.time(next);
             let xs = if ts == step.t {
                 step.x
             } else {
-                hermite(t, &x, &f, &step, ts)
+                hermite(t, &x, &f, &before, ts)
             };
-            observe(ts, &xs).map_err(|e| fault(ts, &xs, e))?;
+            observe(sys, ts, &xs).map_err(|e| fault(ts, &xs, e))?;
             next += 1;
         }
         (t, x, f) = (step.t, step.x, step.f);

@@ -130,11 +130,7 @@ impl<const N: usize> Stepper<N> for Rk4 {
         let x1 = x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let f1 = eval(sys, t1, &x1, st)?;
         st.accepted += 1;
-        Ok(Step {
-            t: t1,
-            x: x1,
-            f: f1,
-        })
+        Ok(Step { t: t1, x: x1, f: f1 })
     }
     fn stats(&self) -> StepStats {
         self.stats
@@ -220,12 +216,7 @@ const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
 impl DormandPrince {
-    fn error_norm<const N: usize>(
-        &self,
-        x: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        err: &SVector<f64, N>,
-    ) -> f64 {
+    fn error_norm<const N: usize>(&self, x: &SVector<f64, N>, x1: &SVector<f64, N>, err: &SVector<f64, N>) -> f64 {
         let mut acc = 0.0;
         for i in 0..N {
             let sc = self.tol.atol + self.tol.rtol * x[i].abs().max(x1[i].abs());
@@ -245,11 +236,7 @@ impl DormandPrince {
         let zero = SVector::<f64, N>::zeros();
         let d0 = self.error_norm(x, x, &(x - zero));
         let d1 = self.error_norm(x, x, f);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let f1 = eval(sys, t + h0, &(x + f * h0), &mut self.stats)?;
         let d2 = self.error_norm(x, x, &(f1 - f)) / h0;
         let h1 = if d1.max(d2) <= 1e-15 {
@@ -284,12 +271,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             let k1 = *f;
             let k2 = eval(sys, t + C2 * hh, &(x + k1 * (A21 * hh)), st)?;
             let k3 = eval(sys, t + C3 * hh, &(x + (k1 * A31 + k2 * A32) * hh), st)?;
-            let k4 = eval(
-                sys,
-                t + C4 * hh,
-                &(x + (k1 * A41 + k2 * A42 + k3 * A43) * hh),
-                st,
-            )?;
+            let k4 = eval(sys, t + C4 * hh, &(x + (k1 * A41 + k2 * A42 + k3 * A43) * hh), st)?;
             let k5 = eval(
                 sys,
                 t + C5 * hh,
@@ -317,11 +299,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
                 // Keep the controller's step, not one shortened to hit t_max.
                 let base = if t1 == t_max && hh < h { h } else { hh };
                 self.h = Some((base * factor).min(self.tol.h_max));
-                return Ok(Step {
-                    t: t1,
-                    x: x1,
-                    f: k7,
-                });
+                return Ok(Step { t: t1, x: x1, f: k7 });
             }
             st.rejected += 1;
             h = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };

@@ -1,6 +1,8 @@
-//! Simulation engine: steppers (RK4, Dormand-Prince 5(4)), the sampling loop, and
-//! the dorsal-only closed loop of the paper's simulations.
+//! Simulation engine: steppers (RK4, Dormand-Prince 5(4)), the sampling loop with
+//! events, the dorsal-only closed loop of the paper's simulations, and the combined
+//! dorsal + caudal loop.
 
+pub mod combined_loop;
 pub mod dorsal_loop;
 pub mod driver;
 pub mod integrator;

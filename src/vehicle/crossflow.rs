@@ -103,24 +103,10 @@ impl BreadthProfile {
 
 /// Adds the integrals over `[lo, hi]`, on which `u = w - x q` keeps one sign.
 #[allow(clippy::too_many_arguments)]
-fn piece<T: Scalar>(
-    w: T,
-    q: T,
-    lo: T,
-    hi: T,
-    xa: f64,
-    ba: f64,
-    slope: f64,
-    force: &mut T,
-    moment: &mut T,
-) {
+fn piece<T: Scalar>(w: T, q: T, lo: T, hi: T, xa: f64, ba: f64, slope: f64, force: &mut T, moment: &mut T) {
     let half = (hi - lo) * 0.5;
     let mid = (hi + lo) * 0.5;
-    let sign = if (w - mid * q).value() < 0.0 {
-        -1.0
-    } else {
-        1.0
-    };
+    let sign = if (w - mid * q).value() < 0.0 { -1.0 } else { 1.0 };
     for &(node, weight) in &GAUSS3 {
         let x = mid + half * node;
         let b = (x + (-xa)) * slope + ba;
@@ -168,21 +154,9 @@ mod tests {
 
     #[test]
     fn table_profile_matches_fine_quadrature_with_sign_change() {
-        let p = BreadthProfile::from_stations(vec![
-            (-0.64, 0.0),
-            (-0.4, 0.06),
-            (0.3, 0.1),
-            (0.55, 0.08),
-            (0.64, 0.0),
-        ])
-        .unwrap();
-        for &(w, q) in &[
-            (0.1, 0.5),
-            (-0.2, 0.9),
-            (0.05, -0.3),
-            (0.3, 0.01),
-            (0.0, 1.0),
-        ] {
+        let p = BreadthProfile::from_stations(vec![(-0.64, 0.0), (-0.4, 0.06), (0.3, 0.1), (0.55, 0.08), (0.64, 0.0)])
+            .unwrap();
+        for &(w, q) in &[(0.1, 0.5), (-0.2, 0.9), (0.05, -0.3), (0.3, 0.01), (0.0, 1.0)] {
             let (f, m) = p.integrals(w, q);
             let (fr, mr) = simpson(&p, w, q, 400_000);
             assert!((f - fr).abs() < 1e-10, "force {f} vs {fr}");

@@ -8,6 +8,6 @@ mod params;
 pub use crossflow::{BreadthProfile, ProfileError};
 pub use model::{idx, Forcing, VehicleModel, STATE_NAMES};
 pub use params::{
-    Camber, Crossflow, Hydrodynamics, Limits, MassProperties, Param, Reference, Source, Stations,
-    VehicleParams, SCALABLE,
+    Camber, Crossflow, FoilModelKind, FoilsParams, Hydrodynamics, Limits, MassProperties, Param, Reference, Source,
+    Stations, VehicleParams, SCALABLE,
 };

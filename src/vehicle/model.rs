@@ -97,15 +97,10 @@ impl VehicleModel {
             [-(m_wdot + mass * x_g), iy - m_qdot],
         ];
         let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
-        let mass_inv = [
-            [mm[1][1] / det, -mm[0][1] / det],
-            [-mm[1][0] / det, mm[0][0] / det],
-        ];
+        let mass_inv = [[mm[1][1] / det, -mm[0][1] / det], [-mm[1][0] / det, mm[0][0] / det]];
         let camber_ref = p.camber.camber_ref.value;
         let profile = match (&p.crossflow.breadth, &p.crossflow.stations) {
-            (_, Some(s)) => BreadthProfile::from_stations(
-                s.x.iter().copied().zip(s.b.iter().copied()).collect(),
-            ),
+            (_, Some(s)) => BreadthProfile::from_stations(s.x.iter().copied().zip(s.b.iter().copied()).collect()),
             (Some(b), None) => BreadthProfile::constant(b.value, -0.5 * l, 0.5 * l),
             (None, None) => BreadthProfile::constant(0.0, -0.5 * l, 0.5 * l),
         }
@@ -138,10 +133,7 @@ impl VehicleModel {
     /// Maps a heave force and a pitch moment to (w', q') through the inverse mass matrix.
     fn accelerations<T: Scalar>(&self, heave: T, pitch: T) -> (T, T) {
         let mi = &self.mass_inv;
-        (
-            heave * mi[0][0] + pitch * mi[0][1],
-            heave * mi[1][0] + pitch * mi[1][1],
-        )
+        (heave * mi[0][0] + pitch * mi[0][1], heave * mi[1][0] + pitch * mi[1][1])
     }
 
     /// The full right-hand side `x' = f(x) + forcing` of Eq. (5).
@@ -149,12 +141,10 @@ impl VehicleModel {
         let [_, w, q, theta] = x;
         let (cf_force, cf_moment) = self.profile.integrals(w, q);
         let zg = self.z_gb;
-        let heave = w * self.z_w + q * self.z_q_net + q * q * (self.mass * zg)
-            - cf_force * self.half_rho_cd
-            + forcing.heave;
+        let heave =
+            w * self.z_w + q * self.z_q_net + q * q * (self.mass * zg) - cf_force * self.half_rho_cd + forcing.heave;
         let restoring = theta.cos() * self.x_gb + theta.sin() * self.z_gb;
-        let pitch = w * self.m_w + q * self.m_q_net - w * q * (self.mass * zg)
-            + cf_moment * self.half_rho_cd
+        let pitch = w * self.m_w + q * self.m_q_net - w * q * (self.mass * zg) + cf_moment * self.half_rho_cd
             - restoring * self.weight
             + forcing.pitch;
         let (wdot, qdot) = self.accelerations(heave, pitch);

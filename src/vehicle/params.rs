@@ -140,6 +140,38 @@ pub struct Limits {
     pub theta_max: Param,
 }
 
+/// Which foil coefficient model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FoilModelKind {
+    /// The quasi-steady default (`area`, `incidence`).
+    QuasiSteady,
+    /// A CSV table (`table`).
+    Tabulated,
+}
+
+/// The caudal foils (optional; needed by the combined dorsal + caudal controller).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoilsParams {
+    /// Coefficient model.
+    pub model: FoilModelKind,
+    /// Body-axis position x_f of the foils (m) (negative: aft).
+    pub x_position: Param,
+    /// Planform area of one foil [m^2] (quasi-steady model).
+    #[serde(default)]
+    pub area: Option<Param>,
+    /// Mount incidence beta (rad): foil 1 at +beta, foil 2 at -beta (quasi-steady model).
+    #[serde(default)]
+    pub incidence: Option<Param>,
+    /// CSV table relative to the vehicle file (tabulated model).
+    #[serde(default)]
+    pub table: Option<std::path::PathBuf>,
+    /// Where the model comes from.
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
 /// A whole vehicle file.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -161,12 +193,15 @@ pub struct VehicleParams {
     pub crossflow: Crossflow,
     /// Validity limits.
     pub limits: Limits,
+    /// Caudal foils, if the vehicle has them.
+    #[serde(default)]
+    pub foils: Option<FoilsParams>,
 }
 
 /// The coefficients a scenario or sweep may scale by name, with their units.
 pub const SCALABLE: &[&str] = &[
-    "z_wdot", "z_qdot", "z_w", "z_q", "m_wdot", "m_qdot", "m_w", "m_q", "z_delta", "m_delta", "cd",
-    "mass", "iy", "z_gb", "x_gb",
+    "z_wdot", "z_qdot", "z_w", "z_q", "m_wdot", "m_qdot", "m_w", "m_q", "z_delta", "m_delta", "cd", "mass", "iy",
+    "z_gb", "x_gb",
 ];
 
 impl VehicleParams {
@@ -209,6 +244,15 @@ impl VehicleParams {
         if let Some(b) = &self.crossflow.breadth {
             out.push(("crossflow.breadth", b, "m"));
         }
+        if let Some(f) = &self.foils {
+            out.push(("foils.x_position", &f.x_position, "m"));
+            if let Some(a) = &f.area {
+                out.push(("foils.area", a, "m^2"));
+            }
+            if let Some(b) = &f.incidence {
+                out.push(("foils.incidence", b, "rad"));
+            }
+        }
         out
     }
 
@@ -241,19 +285,11 @@ impl VehicleParams {
         ];
         for (name, v) in positive {
             if v <= 0.0 {
-                return Err(ConfigError::invalid(
-                    file,
-                    name,
-                    format!("must be positive, got {v}"),
-                ));
+                return Err(ConfigError::invalid(file, name, format!("must be positive, got {v}")));
             }
         }
         if self.crossflow.cd.value < 0.0 {
-            return Err(ConfigError::invalid(
-                file,
-                "crossflow.cd",
-                "must not be negative",
-            ));
+            return Err(ConfigError::invalid(file, "crossflow.cd", "must not be negative"));
         }
         let tm = self.limits.theta_max.value;
         if tm <= 0.0 || tm >= std::f64::consts::FRAC_PI_2 {
@@ -279,19 +315,11 @@ impl VehicleParams {
                 ))
             }
             (Some(b), None) if b.value < 0.0 => {
-                return Err(ConfigError::invalid(
-                    file,
-                    "crossflow.breadth",
-                    "must not be negative",
-                ))
+                return Err(ConfigError::invalid(file, "crossflow.breadth", "must not be negative"))
             }
             (None, Some(s)) => {
                 if s.unit != "m" {
-                    return Err(ConfigError::invalid(
-                        file,
-                        "crossflow.stations.unit",
-                        "must be \"m\"",
-                    ));
+                    return Err(ConfigError::invalid(file, "crossflow.stations.unit", "must be \"m\""));
                 }
                 if s.x.len() != s.b.len() {
                     return Err(ConfigError::invalid(
@@ -305,6 +333,38 @@ impl VehicleParams {
                     .map_err(|e| ConfigError::invalid(file, "crossflow.stations", e.to_string()))?;
             }
             _ => {}
+        }
+        if let Some(f) = &self.foils {
+            match f.model {
+                FoilModelKind::QuasiSteady => {
+                    match &f.area {
+                        Some(a) if a.value > 0.0 => {}
+                        Some(_) => return Err(ConfigError::invalid(file, "foils.area", "must be positive")),
+                        None => {
+                            return Err(ConfigError::invalid(
+                                file,
+                                "foils.area",
+                                "missing: the quasi-steady model needs it",
+                            ))
+                        }
+                    }
+                    if f.incidence.is_none() {
+                        return Err(ConfigError::invalid(
+                            file,
+                            "foils.incidence",
+                            "missing: the quasi-steady model needs it",
+                        ));
+                    }
+                }
+                FoilModelKind::Tabulated if f.table.is_none() => {
+                    return Err(ConfigError::invalid(
+                        file,
+                        "foils.table",
+                        "missing: the tabulated model needs a CSV file",
+                    ))
+                }
+                FoilModelKind::Tabulated => {}
+            }
         }
         let m_eff = self.mass.mass.value - self.hydrodynamics.z_wdot.value;
         let j_eff = self.mass.iy.value - self.hydrodynamics.m_qdot.value;
@@ -343,12 +403,7 @@ impl VehicleParams {
 
     /// A copy with the named coefficients multiplied by their factors.
     /// `file` and `field` locate the scale table for error messages.
-    pub fn scaled(
-        &self,
-        factors: &BTreeMap<String, f64>,
-        file: &Path,
-        field: &str,
-    ) -> Result<Self, ConfigError> {
+    pub fn scaled(&self, factors: &BTreeMap<String, f64>, file: &Path, field: &str) -> Result<Self, ConfigError> {
         let mut out = self.clone();
         for (name, &factor) in factors {
             if !factor.is_finite() {
@@ -362,10 +417,7 @@ impl VehicleParams {
                 ConfigError::invalid(
                     file,
                     format!("{field}.{name}"),
-                    format!(
-                        "unknown coefficient; expected one of {}",
-                        SCALABLE.join(", ")
-                    ),
+                    format!("unknown coefficient; expected one of {}", SCALABLE.join(", ")),
                 )
             })?;
             *slot *= factor;

@@ -33,8 +33,7 @@ pub fn edited(src: &Path, edits: &[(&str, &str)], dir: &Path, name: &str) -> Pat
 /// A copy of the Fig. 3 scenario pointing at `vehicle`, with extra edits.
 pub fn fig3_with(dir: &Path, vehicle: &Path, edits: &[(&str, &str)]) -> PathBuf {
     let line = format!("vehicle = {:?}", vehicle.to_str().unwrap());
-    let mut all: Vec<(&str, &str)> =
-        vec![("vehicle = \"../../vehicles/paper.toml\"", line.as_str())];
+    let mut all: Vec<(&str, &str)> = vec![("vehicle = \"../../vehicles/paper.toml\"", line.as_str())];
     all.extend_from_slice(edits);
     edited(&paper_scenario("fig3_nominal"), &all, dir, "scenario.toml")
 }

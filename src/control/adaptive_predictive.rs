@@ -1,0 +1,245 @@
+//! The discrete adaptive predictive pitch controller, Eq. (34)-(38).
+//!
+//! Once per flap cycle it (1) updates the estimate of the predictor parameters
+//! rho_o = (v_0, v_1, v_2, beta_0, beta_1, beta_2) with the projection algorithm of
+//! Eq. (37), (2) applies the weighted one-step-ahead law of Eq. (35), which minimises
+//! `J = ½ (theta~(k+1) - theta*_r(k+1))² + ½ lambda_d |St~(k)|²` (Eq. 34) for the
+//! predictor of Eq. (32), and (3) leaves the tip travel A_i(k+1) = U St_i(k) / f (Eq. 38)
+//! to the foil pair, which clips St and A to their limits.
+
+use super::pitch_model::Predictor;
+
+/// Settings of the estimator and the law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PredictiveSettings {
+    /// a(k) of Eq. (37), constant, 0 < a < 2.
+    pub a_gain: f64,
+    /// c_1 > 0 of Eq. (37).
+    pub c1: f64,
+    /// lambda_d >= 0 of Eq. (34).
+    pub lambda_d: f64,
+    /// Whether Eq. (37) runs (false: fixed nominal parameters).
+    pub adapt: bool,
+}
+
+impl Default for PredictiveSettings {
+    fn default() -> Self {
+        Self {
+            a_gain: 0.5,
+            c1: 1e-4,
+            lambda_d: 1e-3,
+            adapt: true,
+        }
+    }
+}
+
+/// Why the settings were refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PredictiveError {
+    /// a(k) outside (0, 2).
+    #[error("a(k) must lie in (0, 2), got {0}")]
+    AGain(f64),
+    /// c_1 <= 0.
+    #[error("c1 must be positive, got {0}")]
+    C1(f64),
+    /// lambda_d < 0.
+    #[error("lambda_d must not be negative, got {0}")]
+    LambdaD(f64),
+}
+
+/// One cycle's update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleUpdate {
+    /// A-priori one-step prediction error `theta~(k) - phi(k-1)^T rho^(k-1)` (None at k = 0).
+    pub prediction_error: Option<f64>,
+    /// St~(k) the law asks for, before limits.
+    pub requested: [f64; 2],
+}
+
+/// The controller's discrete state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AdaptivePredictive {
+    settings: PredictiveSettings,
+    rho: [f64; 9],
+    theta: [f64; 3],
+    inputs: [[f64; 2]; 3],
+    phi_prev: Option<[f64; 9]>,
+    pending: Option<[f64; 3]>,
+}
+
+fn dot9(a: &[f64; 9], b: &[f64; 9]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The weighted one-step-ahead law of Eq. (35) for a 1 x 2 beta_0:
+/// `St~ = (lambda_d I + beta_0^T beta_0)^{-1} beta_0^T r = beta_0^T r / (lambda_d + |beta_0|²)`
+/// (Sherman-Morrison), with `r = theta*_r(k+1) - v(q^-1) theta~(k) - beta'(q^-1) St~(k-1)`.
+pub fn one_step_ahead(beta0: [f64; 2], lambda_d: f64, r: f64) -> [f64; 2] {
+    let den = lambda_d + beta0[0] * beta0[0] + beta0[1] * beta0[1];
+    if den > 0.0 {
+        [beta0[0] * r / den, beta0[1] * r / den]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+impl AdaptivePredictive {
+    /// A controller starting from the estimate `initial` (e.g. the nominal model's predictor).
+    pub fn new(settings: PredictiveSettings, initial: &Predictor) -> Result<Self, PredictiveError> {
+        if !(settings.a_gain > 0.0 && settings.a_gain < 2.0) {
+            return Err(PredictiveError::AGain(settings.a_gain));
+        }
+        if !(settings.c1 > 0.0 && settings.c1.is_finite()) {
+            return Err(PredictiveError::C1(settings.c1));
+        }
+        if !(settings.lambda_d >= 0.0 && settings.lambda_d.is_finite()) {
+            return Err(PredictiveError::LambdaD(settings.lambda_d));
+        }
+        Ok(Self {
+            settings,
+            rho: initial.to_vector(),
+            theta: [0.0; 3],
+            inputs: [[0.0; 2]; 3],
+            phi_prev: None,
+            pending: None,
+        })
+    }
+
+    /// The current estimate rho^(k).
+    pub fn estimate(&self) -> [f64; 9] {
+        self.rho
+    }
+
+    /// Cycle k: takes theta~(k) and the reference theta*_r(k+1), updates the estimate, and
+    /// returns the St~(k) the law asks for. Call [`AdaptivePredictive::commit`] with the
+    /// St~(k) actually applied (after limits) before the next cycle.
+    pub fn update(&mut self, theta_err: f64, reference_next: f64) -> CycleUpdate {
+        let prediction_error = self.phi_prev.map(|phi| {
+            let e = theta_err - dot9(&phi, &self.rho);
+            if self.settings.adapt {
+                let gain = self.settings.a_gain * e / (self.settings.c1 + dot9(&phi, &phi));
+                for (r, p) in self.rho.iter_mut().zip(phi) {
+                    *r += gain * p;
+                }
+            }
+            e
+        });
+        let th = [theta_err, self.theta[0], self.theta[1]];
+        let p = Predictor::from_vector(&self.rho);
+        let [s1, s2, _] = self.inputs;
+        let r = reference_next
+            - p.v[0] * th[0]
+            - p.v[1] * th[1]
+            - p.v[2] * th[2]
+            - (p.beta[1][0] * s1[0] + p.beta[1][1] * s1[1])
+            - (p.beta[2][0] * s2[0] + p.beta[2][1] * s2[1]);
+        self.pending = Some(th);
+        CycleUpdate {
+            prediction_error,
+            requested: one_step_ahead(p.beta[0], self.settings.lambda_d, r),
+        }
+    }
+
+    /// Records the St~(k) applied this cycle and forms the regressor phi(k) of Eq. (36).
+    pub fn commit(&mut self, applied: [f64; 2]) {
+        let th = self.pending.take().unwrap_or(self.theta);
+        self.theta = th;
+        self.inputs = [applied, self.inputs[0], self.inputs[1]];
+        let [u0, u1, u2] = self.inputs;
+        self.phi_prev = Some([th[0], th[1], th[2], u0[0], u0[1], u1[0], u1[1], u2[0], u2[1]]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
+    #[test]
+    fn projection_estimator_converges_on_a_synthetic_arma_system() {
+        // theta(k+1) = v . theta-history + beta . input-history, excited by random inputs.
+        let truth = Predictor {
+            v: [0.6, -0.3, 0.1],
+            beta: [[0.5, -0.4], [0.1, 0.2], [-0.1, 0.05]],
+        };
+        let start = Predictor {
+            v: [1.0, 0.0, 0.0],
+            beta: [[0.02, -0.02], [0.0, 0.0], [0.0, 0.0]],
+        };
+        let settings = PredictiveSettings {
+            a_gain: 1.0,
+            c1: 1e-6,
+            lambda_d: 0.0,
+            adapt: true,
+        };
+        let mut c = AdaptivePredictive::new(settings, &start).unwrap();
+        let rho_true = truth.to_vector();
+        let mut seed = 7u64;
+        let (mut th, mut u) = ([0.0f64; 3], [[0.0f64; 2]; 3]);
+        let mut errors = Vec::new();
+        for _ in 0..20_000 {
+            let upd = c.update(th[0], 0.0);
+            errors.extend(upd.prediction_error.map(f64::abs));
+            let applied = [lcg(&mut seed), lcg(&mut seed)];
+            c.commit(applied);
+            u = [applied, u[0], u[1]];
+            let phi = [
+                th[0], th[1], th[2], u[0][0], u[0][1], u[1][0], u[1][1], u[2][0], u[2][1],
+            ];
+            let next = dot9(&phi, &rho_true);
+            th = [next, th[0], th[1]];
+        }
+        let err: f64 = c
+            .estimate()
+            .iter()
+            .zip(rho_true)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(err < 1e-3, "estimate error {err}, estimate {:?}", c.estimate());
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        assert!(
+            mean(&errors[19_900..]) < 1e-3 * mean(&errors[..100]),
+            "prediction error falls"
+        );
+    }
+
+    #[test]
+    fn one_step_ahead_law_is_the_minimiser_of_eq_34() {
+        let beta0 = [0.03, -0.05];
+        let (lambda_d, r) = (2e-4, 0.012);
+        let s = one_step_ahead(beta0, lambda_d, r);
+        // J(s) = ½ (beta0 . s - r)² + ½ lambda_d |s|²: the gradient vanishes and nearby points are worse.
+        let j = |s: [f64; 2]| {
+            0.5 * (beta0[0] * s[0] + beta0[1] * s[1] - r).powi(2) + 0.5 * lambda_d * (s[0] * s[0] + s[1] * s[1])
+        };
+        let resid = beta0[0] * s[0] + beta0[1] * s[1] - r;
+        for i in 0..2 {
+            assert!((beta0[i] * resid + lambda_d * s[i]).abs() < 1e-15);
+        }
+        for d in [[1e-3, 0.0], [0.0, 1e-3], [-1e-3, 1e-3]] {
+            assert!(j([s[0] + d[0], s[1] + d[1]]) > j(s));
+        }
+    }
+
+    #[test]
+    fn rejects_bad_settings() {
+        let p = Predictor {
+            v: [0.0; 3],
+            beta: [[0.0; 2]; 3],
+        };
+        for (a, c1, l) in [(0.0, 1.0, 0.0), (2.0, 1.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, -1.0)] {
+            let s = PredictiveSettings {
+                a_gain: a,
+                c1,
+                lambda_d: l,
+                adapt: true,
+            };
+            assert!(AdaptivePredictive::new(s, &p).is_err());
+        }
+    }
+}

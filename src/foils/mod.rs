@@ -1,0 +1,393 @@
+//! The flapping caudal foils, Eq. (3), (4), (38).
+//!
+//! Two foils at the end of the tailcone flap at one frequency omega_f. Foil i has a tip
+//! excursion A_i, held over each cycle, so its Strouhal number is `St_i = f A_i / U`
+//! (Eq. 4, f = omega_f / 2 pi). Its normal force and moment are
+//! `F_i0(St_i) + F_i1(St_i) cos(omega_f t + alpha_i)` and `M_i0 + M_i1 cos(...)` (Eq. 3).
+//! Clapping puts the foils out of phase (alpha_2 = alpha_1 + pi), waving in phase.
+//!
+//! The coefficient functions are pluggable ([`FoilCoefficientModel`]): a documented
+//! quasi-steady default, or a table loaded from CSV.
+
+use crate::config::ConfigError;
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Force (N) and moment [N m] terms of one foil at one Strouhal number (or their St-derivatives).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FoilTerms {
+    /// Mean normal force F_i0 (N, positive down).
+    pub f0: f64,
+    /// Fundamental normal force amplitude F_i1 (N).
+    pub f1: f64,
+    /// Mean pitch moment M_i0 (N m, positive nose up).
+    pub m0: f64,
+    /// Fundamental moment amplitude M_i1 (N m).
+    pub m1: f64,
+}
+
+/// The quasi-steady default coefficient model.
+///
+/// A heaving foil at Strouhal number St sees an induced angle of attack of amplitude
+/// `pi St` (heave velocity amplitude `pi f A = pi St U`). Thin-aerofoil theory with lift
+/// slope 2 pi gives a fundamental normal force `F_1 = q S 2 pi² St`, and a mean thrust
+/// `T = q S pi³ St²`, the low-frequency limit of Garrick (1936, NACA Rep. 567) for a
+/// heaving plate. Each foil is mounted at a fixed incidence beta_i (foil 1 at +beta,
+/// foil 2 at -beta), which tilts its thrust and adds static lift:
+/// `F_0 = -q S (2 pi beta_i + pi³ St² sin beta_i)`. Moments are the forces times the arm
+/// to the tailcone, `M = -x_f F`. The thrust-optimal band St 0.25-0.35 (Triantafyllou et
+/// al. 1993) is where the default operating point lies. `dF_0/dSt = -2 q S pi³ St sin beta_i`
+/// is non-zero for St > 0, and of opposite sign for the two foils, so raising St on foil 1
+/// pitches the nose down and on foil 2 pitches it up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuasiSteady {
+    /// `q S = ½ rho U² S` (N), S the planform area of one foil.
+    pub q_s: f64,
+    /// Mount incidences beta_i (rad).
+    pub incidence: [f64; 2],
+    /// Body-axis position of the foils x_f (m, negative aft).
+    pub x_f: f64,
+}
+
+/// A tabulated coefficient model: St -> terms of both foils, linear interpolation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tabulated {
+    st: Vec<f64>,
+    rows: Vec<[FoilTerms; 2]>,
+}
+
+/// How the foil terms depend on St.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FoilCoefficientModel {
+    /// The quasi-steady default.
+    QuasiSteady(QuasiSteady),
+    /// A CSV table.
+    Tabulated(Tabulated),
+}
+
+impl QuasiSteady {
+    fn terms(&self, foil: usize, st: f64) -> FoilTerms {
+        let b = self.incidence[foil];
+        let f0 = -self.q_s * (2.0 * PI * b + PI.powi(3) * st * st * b.sin());
+        let f1 = self.q_s * 2.0 * PI * PI * st;
+        FoilTerms {
+            f0,
+            f1,
+            m0: -self.x_f * f0,
+            m1: -self.x_f * f1,
+        }
+    }
+    fn slopes(&self, foil: usize, st: f64) -> FoilTerms {
+        let b = self.incidence[foil];
+        let f0 = -self.q_s * 2.0 * PI.powi(3) * st * b.sin();
+        let f1 = self.q_s * 2.0 * PI * PI;
+        FoilTerms {
+            f0,
+            f1,
+            m0: -self.x_f * f0,
+            m1: -self.x_f * f1,
+        }
+    }
+}
+
+fn lerp(a: &FoilTerms, b: &FoilTerms, w: f64) -> FoilTerms {
+    FoilTerms {
+        f0: a.f0 + (b.f0 - a.f0) * w,
+        f1: a.f1 + (b.f1 - a.f1) * w,
+        m0: a.m0 + (b.m0 - a.m0) * w,
+        m1: a.m1 + (b.m1 - a.m1) * w,
+    }
+}
+
+fn slope(a: &FoilTerms, b: &FoilTerms, h: f64) -> FoilTerms {
+    FoilTerms {
+        f0: (b.f0 - a.f0) / h,
+        f1: (b.f1 - a.f1) / h,
+        m0: (b.m0 - a.m0) / h,
+        m1: (b.m1 - a.m1) / h,
+    }
+}
+
+/// The CSV header of a foil table.
+pub const TABLE_COLUMNS: [&str; 9] = [
+    "st", "f10_n", "f11_n", "m10_nm", "m11_nm", "f20_n", "f21_n", "m20_nm", "m21_nm",
+];
+
+impl Tabulated {
+    /// Reads a table with the columns of [`TABLE_COLUMNS`]; St must increase strictly, two rows at least.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let bad = |field: &str, problem: String| ConfigError::invalid(path, field, problem);
+        let mut reader = csv::Reader::from_path(path).map_err(|e| ConfigError::Io {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let header = reader.headers().map_err(|e| bad("header", e.to_string()))?.clone();
+        let names: Vec<&str> = header.iter().map(str::trim).collect();
+        if names != TABLE_COLUMNS {
+            return Err(bad("header", format!("must be {}", TABLE_COLUMNS.join(","))));
+        }
+        let (mut st, mut rows) = (Vec::new(), Vec::new());
+        for (i, rec) in reader.records().enumerate() {
+            let line = i + 2;
+            let rec = rec.map_err(|e| bad(&format!("line {line}"), e.to_string()))?;
+            let mut v = [0.0; 9];
+            for (j, cell) in rec.iter().enumerate().take(9) {
+                v[j] = cell
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        bad(
+                            &format!("line {line}, column {}", TABLE_COLUMNS[j]),
+                            format!("not a finite number: {cell:?}"),
+                        )
+                    })?;
+            }
+            if rec.len() != 9 {
+                return Err(bad(
+                    &format!("line {line}"),
+                    format!("expected 9 columns, got {}", rec.len()),
+                ));
+            }
+            if let Some(&prev) = st.last() {
+                if v[0] <= prev {
+                    return Err(bad(
+                        &format!("line {line}, column st"),
+                        "St must increase strictly (not monotonic)".into(),
+                    ));
+                }
+            }
+            st.push(v[0]);
+            rows.push([
+                FoilTerms {
+                    f0: v[1],
+                    f1: v[2],
+                    m0: v[3],
+                    m1: v[4],
+                },
+                FoilTerms {
+                    f0: v[5],
+                    f1: v[6],
+                    m0: v[7],
+                    m1: v[8],
+                },
+            ]);
+        }
+        if st.len() < 2 {
+            return Err(bad(
+                "rows",
+                format!("a foil table needs at least two rows, got {}", st.len()),
+            ));
+        }
+        Ok(Self { st, rows })
+    }
+
+    /// The St range covered.
+    pub fn range(&self) -> (f64, f64) {
+        (self.st[0], self.st[self.st.len() - 1])
+    }
+
+    fn segment(&self, st: f64) -> usize {
+        self.st.partition_point(|&s| s <= st).clamp(1, self.st.len() - 1)
+    }
+
+    fn terms(&self, foil: usize, st: f64) -> FoilTerms {
+        let i = self.segment(st);
+        let (a, b) = (self.st[i - 1], self.st[i]);
+        lerp(&self.rows[i - 1][foil], &self.rows[i][foil], (st - a) / (b - a))
+    }
+
+    fn slopes(&self, foil: usize, st: f64) -> FoilTerms {
+        let seg = |i: usize| {
+            slope(
+                &self.rows[i - 1][foil],
+                &self.rows[i][foil],
+                self.st[i] - self.st[i - 1],
+            )
+        };
+        let i = self.segment(st);
+        // On an interior node the two neighbouring slopes are averaged.
+        match self.st.iter().position(|&s| s == st) {
+            Some(k) if k > 0 && k + 1 < self.st.len() => lerp(&seg(k), &seg(k + 1), 0.5),
+            _ => seg(i),
+        }
+    }
+}
+
+impl FoilCoefficientModel {
+    /// Builds the model a vehicle file describes; `vehicle_file` locates a relative table.
+    pub fn from_vehicle(params: &crate::vehicle::VehicleParams, vehicle_file: &Path) -> Result<Self, ConfigError> {
+        use crate::vehicle::FoilModelKind;
+        let f = params.foils.as_ref().ok_or_else(|| {
+            ConfigError::invalid(
+                vehicle_file,
+                "foils",
+                "missing: this controller needs the vehicle's caudal foils",
+            )
+        })?;
+        Ok(match f.model {
+            FoilModelKind::QuasiSteady => {
+                let u = params.reference.speed.value;
+                let area = f.area.as_ref().map_or(0.0, |a| a.value);
+                let beta = f.incidence.as_ref().map_or(0.0, |b| b.value);
+                Self::QuasiSteady(QuasiSteady {
+                    q_s: 0.5 * params.reference.density.value * u * u * area,
+                    incidence: [beta, -beta],
+                    x_f: f.x_position.value,
+                })
+            }
+            FoilModelKind::Tabulated => {
+                let rel = f.table.as_deref().unwrap_or(Path::new(""));
+                Self::Tabulated(Tabulated::load(&crate::config::resolve_beside(vehicle_file, rel))?)
+            }
+        })
+    }
+
+    /// Terms of foil `foil` (0 or 1) at Strouhal number `st`.
+    pub fn terms(&self, foil: usize, st: f64) -> FoilTerms {
+        match self {
+            Self::QuasiSteady(q) => q.terms(foil, st),
+            Self::Tabulated(t) => t.terms(foil, st),
+        }
+    }
+
+    /// d(terms)/dSt of foil `foil` at `st`, as Eq. (22) needs.
+    pub fn slopes(&self, foil: usize, st: f64) -> FoilTerms {
+        match self {
+            Self::QuasiSteady(q) => q.slopes(foil, st),
+            Self::Tabulated(t) => t.slopes(foil, st),
+        }
+    }
+}
+
+/// Flapping pattern of the pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlapMode {
+    /// Out of phase (alpha_2 = alpha_1 + pi).
+    Clapping,
+    /// In phase (alpha_2 = alpha_1).
+    Waving,
+}
+
+/// The foil pair as flown: coefficients, frequency, phases and limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FoilPair {
+    /// Coefficient model.
+    pub model: FoilCoefficientModel,
+    /// omega_f (rad/s).
+    pub omega: f64,
+    /// alpha_1, alpha_2 (rad).
+    pub phases: [f64; 2],
+    /// Forward speed U (m/s).
+    pub speed: f64,
+    /// Operating point St*.
+    pub st_star: f64,
+    /// Upper Strouhal limit St_max.
+    pub st_max: f64,
+    /// Upper tip-travel limit A_max (m).
+    pub a_max: f64,
+}
+
+impl FoilPair {
+    /// Phases for a mode with alpha_1 = `alpha1`.
+    pub fn phases_for(mode: FlapMode, alpha1: f64) -> [f64; 2] {
+        match mode {
+            FlapMode::Clapping => [alpha1, alpha1 + PI],
+            FlapMode::Waving => [alpha1, alpha1],
+        }
+    }
+
+    /// Flapping frequency f (Hz).
+    pub fn frequency_hz(&self) -> f64 {
+        self.omega / (2.0 * PI)
+    }
+
+    /// Cycle period T_p = 2 pi / omega_f (s).
+    pub fn period(&self) -> f64 {
+        2.0 * PI / self.omega
+    }
+
+    /// Tip travel for a Strouhal number, Eq. (38): `A = U St / f` (m).
+    pub fn tip_travel(&self, st: f64) -> f64 {
+        self.speed * st / self.frequency_hz()
+    }
+
+    /// Strouhal number of a tip travel, Eq. (4).
+    pub fn strouhal(&self, tip_travel: f64) -> f64 {
+        self.frequency_hz() * tip_travel / self.speed
+    }
+
+    /// Clips a requested St to `[0, St_max]` and to the tip-travel limit; returns (St, A, clipped).
+    pub fn limit(&self, st: f64) -> (f64, f64, bool) {
+        let st_cap = self.st_max.min(self.strouhal(self.a_max));
+        let clipped_st = st.clamp(0.0, st_cap);
+        (clipped_st, self.tip_travel(clipped_st), clipped_st != st)
+    }
+
+    /// Net normal force f_p (N) and moment m_p (N m) at time `t` for Strouhal numbers `st`.
+    pub fn forces(&self, t: f64, st: [f64; 2]) -> (f64, f64) {
+        let (mut f, mut m) = (0.0, 0.0);
+        for (i, &s) in st.iter().enumerate() {
+            let c = self.model.terms(i, s);
+            let cos = (self.omega * t + self.phases[i]).cos();
+            f += c.f0 + c.f1 * cos;
+            m += c.m0 + c.m1 * cos;
+        }
+        (f, m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quasi_steady_slopes_match_differences_and_are_nonzero_at_the_operating_point() {
+        let q = QuasiSteady {
+            q_s: 10.0,
+            incidence: [0.17, -0.17],
+            x_f: -0.64,
+        };
+        let m = FoilCoefficientModel::QuasiSteady(q);
+        let (st, h) = (0.25, 1e-6);
+        for foil in 0..2 {
+            let (a, b) = (m.terms(foil, st - h), m.terms(foil, st + h));
+            let d = m.slopes(foil, st);
+            assert!(((b.f0 - a.f0) / (2.0 * h) - d.f0).abs() < 1e-6);
+            assert!(((b.m1 - a.m1) / (2.0 * h) - d.m1).abs() < 1e-6);
+            assert!(d.f0.abs() > 1.0);
+        }
+        assert!(
+            m.slopes(0, st).m0 * m.slopes(1, st).m0 < 0.0,
+            "the two foils pitch opposite ways"
+        );
+    }
+
+    #[test]
+    fn clapping_cancels_the_fundamental_of_equal_foils() {
+        let q = QuasiSteady {
+            q_s: 10.0,
+            incidence: [0.17, -0.17],
+            x_f: -0.64,
+        };
+        let pair = FoilPair {
+            model: FoilCoefficientModel::QuasiSteady(q),
+            omega: 10.0 * PI,
+            phases: FoilPair::phases_for(FlapMode::Clapping, 0.0),
+            speed: 3.6,
+            st_star: 0.25,
+            st_max: 0.5,
+            a_max: 0.5,
+        };
+        for t in [0.0, 0.013, 0.07] {
+            let (f, m) = pair.forces(t, [0.3, 0.3]);
+            assert!(f.abs() < 1e-12 && m.abs() < 1e-12);
+        }
+        assert!((pair.strouhal(pair.tip_travel(0.3)) - 0.3).abs() < 1e-15);
+        let (st, _, clipped) = pair.limit(0.9);
+        assert!(clipped && st == 0.5);
+        assert!(pair.limit(-0.1).2);
+    }
+}

@@ -156,8 +156,14 @@ where
                 reason,
             });
         }
-        // Samples inside the step use the derivative before any event at its end.
-        let before = step;
+        // Samples strictly inside the step come before any event at its end; a sample at the
+        // end itself sees the state after the event.
+        while next < n_samples && sampling.time(next) < step.t {
+            let ts = sampling.time(next);
+            let xs = hermite(t, &x, &f, &step, ts);
+            observe(sys, ts, &xs).map_err(|e| fault(ts, &xs, e))?;
+            next += 1;
+        }
         let mut handled = false;
         while let Some(te) = sys.next_event().filter(|&te| te <= step.t) {
             sys.on_event(te, &step.x).map_err(|e| fault(te, &step.x, e))?;
@@ -167,14 +173,8 @@ where
             step.f = sys.rhs(step.t, &step.x).map_err(|e| fault(step.t, &step.x, e))?;
             stepper.count_eval();
         }
-        while next < n_samples && sampling.time(next) <= step.t {
-            let ts = sampling.time(next);
-            let xs = if ts == step.t {
-                step.x
-            } else {
-                hermite(t, &x, &f, &before, ts)
-            };
-            observe(sys, ts, &xs).map_err(|e| fault(ts, &xs, e))?;
+        if next < n_samples && sampling.time(next) == step.t {
+            observe(sys, step.t, &step.x).map_err(|e| fault(step.t, &step.x, e))?;
             next += 1;
         }
         (t, x, f) = (step.t, step.x, step.f);

@@ -58,7 +58,7 @@ fn bad_foil_and_estimator_settings_name_their_field() {
 
 fn tabulated_vehicle(dir: &Path, table: &str) -> PathBuf {
     std::fs::write(dir.join("foils.csv"), table).unwrap();
-    let v = common::edited(
+    common::edited(
         &common::paper_vehicle(),
         &[(
             "model = \"quasi_steady\"",
@@ -66,8 +66,7 @@ fn tabulated_vehicle(dir: &Path, table: &str) -> PathBuf {
         )],
         dir,
         "vehicle.toml",
-    );
-    v
+    )
 }
 
 const HEADER: &str = "st,f10_n,f11_n,m10_nm,m11_nm,f20_n,f21_n,m20_nm,m21_nm\n";

@@ -40,30 +40,21 @@ pub enum ConfigError {
 impl ConfigError {
     /// An [`ConfigError::Invalid`] for `field` of `file`.
     pub fn invalid(file: &Path, field: impl Into<String>, problem: impl Into<String>) -> Self {
-        Self::Invalid {
-            file: file.to_path_buf(),
-            field: field.into(),
-            problem: problem.into(),
-        }
+        Self::Invalid { file: file.to_path_buf(), field: field.into(), problem: problem.into() }
     }
 }
 
 /// Reads and deserialises a TOML file.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ConfigError::Io { file: path.to_path_buf(), message: e.to_string() })?;
     parse_toml(path, &text)
 }
 
 /// Deserialises TOML text that came from `path`.
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
     toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
-            .unwrap_or(0);
+        let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1).unwrap_or(0);
         ConfigError::Parse {
             file: path.to_path_buf(),
             line,

@@ -5,7 +5,8 @@
 //! The layout follows the paper: [`vehicle`] (Eq. 1, 5, 6), [`analysis`] (Eq. 40-43),
 //! [`control`] (command generators, Eq. 8, and the dorsal-only law, Eq. 44-57),
 //! [`disturbance`] (Eq. 2 and Section C), [`sim`] (integrators and the closed loop),
-//! [`scenario`] (input files), [`output`] (CSV, JSON, figures, report).
+//! [`scenario`] (input files), [`output`] (CSV, JSON, figures, report), [`foils`] (Eq. 3-4),
+//! and [`sweep`] (Monte-Carlo robustness campaigns).
 #![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -19,4 +20,5 @@ pub mod math;
 pub mod output;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod vehicle;

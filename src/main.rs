@@ -13,11 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "diveplane",
-    version,
-    about = "Dive-plane simulation and fin control (Singh & Bandyopadhyay 1999)"
-)]
+#[command(name = "diveplane", version, about = "Dive-plane simulation and fin control (Singh & Bandyopadhyay 1999)")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -68,6 +64,38 @@ enum Command {
         #[arg(long, default_value = "scenarios/combined")]
         combined: PathBuf,
     },
+    /// Run a Monte-Carlo / grid sweep over a base scenario into DIR (runs.parquet, summary.json, figures).
+    Sweep {
+        /// Sweep file.
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only the ids with id % N == K.
+        #[arg(long, default_value = "0/1")]
+        shard: diveplane::sweep::Shard,
+        /// Continue an interrupted sweep in --out.
+        #[arg(long)]
+        resume: bool,
+        /// Also write runs.csv.
+        #[arg(long)]
+        csv: bool,
+        /// Stop after this many new batches, as an interruption would (for tests).
+        #[arg(long, hide = true)]
+        stop_after_batches: Option<usize>,
+    },
+    /// Merge shard folders of one sweep into one runs.parquet, checking every id appears once.
+    SweepMerge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     Calibrate {
         /// Scenario file (normally scenarios/paper/fig3_nominal.toml).
@@ -105,37 +133,43 @@ fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Analyze {
-            vehicle,
-            json,
-            pitch_model,
-            frequency_hz,
-            st_star,
-            mode,
-            theta_star_deg,
-        } => {
+        Command::Analyze { vehicle, json, pitch_model, frequency_hz, st_star, mode, theta_star_deg } => {
             let mode = match mode {
                 Mode::Clapping => FlapMode::Clapping,
                 Mode::Waving => FlapMode::Waving,
             };
-            let pitch = pitch_model.then_some(PitchOptions {
-                frequency_hz,
-                st_star,
-                mode,
-                theta_star_deg,
-            });
+            let pitch = pitch_model.then_some(PitchOptions { frequency_hz, st_star, mode, theta_star_deg });
             cmd_analyze(&vehicle, json, pitch)
         }
         Command::Run { scenario, out } => cmd_run(&scenario, &out),
-        Command::Paper {
-            out,
-            scenarios,
-            combined,
-        } => cmd_paper(&scenarios, &combined, &out),
-        Command::Calibrate {
-            scenario,
-            target_camber_mm,
-        } => cmd_calibrate(&scenario, target_camber_mm),
+        Command::Paper { out, scenarios, combined } => cmd_paper(&scenarios, &combined, &out),
+        Command::Calibrate { scenario, target_camber_mm } => cmd_calibrate(&scenario, target_camber_mm),
+        Command::Sweep { sweep, out, threads, shard, resume, csv, stop_after_batches } => {
+            if threads == Some(0) {
+                bail!("--threads must be at least 1");
+            }
+            // SIGINT/SIGTERM: finish the batch in flight, keep every finished batch, exit non-zero.
+            let _ = ctrlc::set_handler(|| diveplane::sweep::STOP.store(true, std::sync::atomic::Ordering::SeqCst));
+            let opts =
+                diveplane::sweep::SweepOptions { out, threads, shard, resume, csv, progress: true, stop_after_batches };
+            let t0 = std::time::Instant::now();
+            let summary = diveplane::sweep::run(&sweep, &opts)?;
+            eprintln!(
+                "{} runs ({} ok, {} diverged, {} error) in {:.2} s -> {}",
+                summary.runs,
+                summary.ok,
+                summary.diverged,
+                summary.error,
+                t0.elapsed().as_secs_f64(),
+                opts.out.display()
+            );
+            Ok(())
+        }
+        Command::SweepMerge { dirs, out } => {
+            let summary = diveplane::sweep::merge(&dirs, &out)?;
+            eprintln!("merged {} runs -> {}", summary.runs, out.display());
+            Ok(())
+        }
     }
 }
 
@@ -147,11 +181,8 @@ fn load_analysis(vehicle: &Path) -> Result<LinearAnalysis> {
 fn analysis_json(r: &LinearAnalysis) -> serde_json::Value {
     let pairs = |v: &[nalgebra::Complex<f64>]| v.iter().map(|c| [c.re, c.im]).collect::<Vec<_>>();
     let rows: Vec<Vec<f64>> = (0..4).map(|i| (0..4).map(|j| r.a[(i, j)]).collect()).collect();
-    let c_tilde: serde_json::Map<String, serde_json::Value> = STATE_NAMES
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.to_string(), json!(r.c_tilde[i])))
-        .collect();
+    let c_tilde: serde_json::Map<String, serde_json::Value> =
+        STATE_NAMES.iter().enumerate().map(|(i, n)| (n.to_string(), json!(r.c_tilde[i]))).collect();
     json!({
         "state_order": STATE_NAMES,
         "a": rows,
@@ -187,9 +218,7 @@ fn pitch_model_json(vehicle: &Path, o: &PitchOptions) -> Result<serde_json::Valu
     };
     let pm = PitchModel::new(&model, &foils, o.theta_star_deg.to_radians());
     let m2 = |m: &nalgebra::Matrix2<f64>| vec![vec![m[(0, 0)], m[(0, 1)]], vec![m[(1, 0)], m[(1, 1)]]];
-    let d_c: Vec<[f64; 2]> = (0..4)
-        .map(|k| pm.d_c(k, 2000, |_| pm.equilibrium_offset).into())
-        .collect();
+    let d_c: Vec<[f64; 2]> = (0..4).map(|k| pm.d_c(k, 2000, |_| pm.equilibrium_offset).into()).collect();
     Ok(json!({
         "state_order": ["q", "theta_err"],
         "period_s": pm.period,
@@ -221,37 +250,18 @@ fn cmd_analyze(vehicle: &Path, as_json: bool, pitch: Option<PitchOptions>) -> Re
     println!("state order: (z, w, q, theta)");
     println!("A =");
     for i in 0..4 {
-        println!(
-            "  [{}]",
-            (0..4)
-                .map(|j| format!("{:>12.6}", r.a[(i, j)]))
-                .collect::<Vec<_>>()
-                .join(" ")
-        );
+        println!("  [{}]", (0..4).map(|j| format!("{:>12.6}", r.a[(i, j)])).collect::<Vec<_>>().join(" "));
     }
-    println!(
-        "b = [{}]  (per m of camber)",
-        r.b.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(", ")
-    );
+    println!("b = [{}]  (per m of camber)", r.b.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(", "));
     let fmt = |v: &[nalgebra::Complex<f64>]| {
-        v.iter()
-            .map(|c| format!("{:.5}{:+.5}i", c.re, c.im))
-            .collect::<Vec<_>>()
-            .join(", ")
+        v.iter().map(|c| format!("{:.5}{:+.5}i", c.re, c.im)).collect::<Vec<_>>().join(", ")
     };
     println!("poles of A: {}", fmt(&r.poles));
     println!("zeros of z/delta: {}", fmt(&r.zeros));
     println!("mu1 = {:.5} rad/s (paper {})", r.mu1, report::PAPER_MU1);
     println!("mu2 = {:.5} rad/s (paper {})", r.mu2, report::PAPER_MU2);
     println!("k_p = {:.6} m/s^2 per m of camber", r.k_p);
-    println!(
-        "C~ (z, w, q, theta) = [{}]",
-        r.c_tilde
-            .iter()
-            .map(|v| format!("{v:.6e}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    println!("C~ (z, w, q, theta) = [{}]", r.c_tilde.iter().map(|v| format!("{v:.6e}")).collect::<Vec<_>>().join(", "));
     let p = report::PAPER_C_TILDE_WQTZ;
     println!(
         "paper C~ / 1.009 (z, w, q, theta) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]",
@@ -261,10 +271,7 @@ fn cmd_analyze(vehicle: &Path, as_json: bool, pitch: Option<PitchOptions>) -> Re
         p[2] / 1.009
     );
     if let Some(p) = pitch_json {
-        println!(
-            "discrete pitch model (Eq. 21-33):\n{}",
-            serde_json::to_string_pretty(&p)?
-        );
+        println!("discrete pitch model (Eq. 21-33):\n{}", serde_json::to_string_pretty(&p)?);
     }
     Ok(())
 }
@@ -338,9 +345,7 @@ fn run_all(files: &[PathBuf], out: &Path) -> Result<(Vec<report::ReportEntry>, O
         let scenario = Scenario::load(path)?;
         let name = scenario.file.name.clone();
         eprintln!("running {name} ...");
-        let outcome = run_into(&scenario, &out.join(&name))
-            .map(|r| r.summary)
-            .map_err(|e| format!("{e:#}"));
+        let outcome = run_into(&scenario, &out.join(&name)).map(|r| r.summary).map_err(|e| format!("{e:#}"));
         if let Err(e) = &outcome {
             eprintln!("error: {e}");
             failures += 1;
@@ -357,29 +362,14 @@ fn run_all(files: &[PathBuf], out: &Path) -> Result<(Vec<report::ReportEntry>, O
 }
 
 fn cmd_paper(dir: &Path, combined_dir: &Path, out: &Path) -> Result<()> {
-    let files = scenario_files(
-        dir,
-        &[
-            "fig3_nominal",
-            "fig3_slow",
-            "fig4_large",
-            "fig5_plus25",
-            "fig5_minus25",
-            "fig6_waves",
-        ],
-    )?;
+    let files =
+        scenario_files(dir, &["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"])?;
     if files.is_empty() {
         bail!("{}: no scenario files", dir.display());
     }
     let (entries, analysis, mut failures) = run_all(&files, out)?;
     let combined = if combined_dir.is_dir() {
-        let order = [
-            "waves_depth_change",
-            "waves_plus25",
-            "waves_minus25",
-            "pitch_setpoint",
-            "waves_foils_passive",
-        ];
+        let order = ["waves_depth_change", "waves_plus25", "waves_minus25", "pitch_setpoint", "waves_foils_passive"];
         let (c, _, f) = run_all(&scenario_files(combined_dir, &order)?, out)?;
         failures += f;
         c
@@ -402,17 +392,12 @@ fn cmd_calibrate(path: &Path, target_mm: f64) -> Result<()> {
         bail!("--target-camber-mm must be positive, got {target_mm}");
     }
     let scenario = Scenario::load(path)?;
-    let result = scenario
-        .run()
-        .map_err(|f| anyhow::anyhow!("{}: {}", path.display(), f.error))?;
+    let result = scenario.run().map_err(|f| anyhow::anyhow!("{}: {}", path.display(), f.error))?;
     let current = scenario.nominal.camber.camber_ref.value;
     let peak_mm = result.summary.max_camber_mm;
     let calibrated = current * target_mm / peak_mm;
     println!("peak camber with camber_ref = {current} m: {peak_mm:.6} mm");
     println!("camber_ref for a {target_mm} mm peak: {calibrated:.6} m");
-    println!(
-        "implied Z_delta = {:.6} N per m of camber",
-        scenario.plant_model().z_delta * current / calibrated
-    );
+    println!("implied Z_delta = {:.6} N per m of camber", scenario.plant_model().z_delta * current / calibrated);
     Ok(())
 }

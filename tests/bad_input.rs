@@ -8,10 +8,7 @@ use std::process::Command;
 
 /// Runs the CLI and returns (exit success, stderr).
 fn cli(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap();
     (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
@@ -36,14 +33,8 @@ fn bad_vehicle(dir: &Path, from: &str, to: &str) -> std::path::PathBuf {
 
 #[test]
 fn missing_file() {
-    assert_clean_error(
-        &["analyze", "no/such/vehicle.toml"],
-        &["no/such/vehicle.toml", "cannot read"],
-    );
-    assert_clean_error(
-        &["run", "no/such/scenario.toml", "--out", "x"],
-        &["no/such/scenario.toml"],
-    );
+    assert_clean_error(&["analyze", "no/such/vehicle.toml"], &["no/such/vehicle.toml", "cannot read"]);
+    assert_clean_error(&["run", "no/such/scenario.toml", "--out", "x"], &["no/such/scenario.toml"]);
 }
 
 #[test]
@@ -70,11 +61,7 @@ fn unknown_field_in_vehicle_and_scenario() {
 #[test]
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
-    let v = bad_vehicle(
-        dir.path(),
-        "z_w = { value = -0.569e-2, unit = \"-\", source = \"appendix\" }\n",
-        "",
-    );
+    let v = bad_vehicle(dir.path(), "z_w = { value = -0.569e-2, unit = \"-\", source = \"appendix\" }\n", "");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_w"]);
     let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("k2 = 0.0101\n", "")]);
     assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "k2"]);
@@ -84,54 +71,32 @@ fn missing_required_field() {
 fn non_positive_length_or_speed() {
     let dir = tempfile::tempdir().unwrap();
     let v = bad_vehicle(dir.path(), "length = { value = 1.282", "length = { value = 0.0");
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "reference.length", "positive"],
-    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "reference.length", "positive"]);
     let v = bad_vehicle(dir.path(), "speed = { value = 3.6", "speed = { value = -3.6");
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "reference.speed", "positive"],
-    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "reference.speed", "positive"]);
 }
 
 #[test]
 fn nan_coefficient() {
     let dir = tempfile::tempdir().unwrap();
     let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = nan");
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "hydrodynamics.m_w", "not finite"],
-    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "hydrodynamics.m_w", "not finite"]);
 }
 
 #[test]
 fn wrong_unit() {
     let dir = tempfile::tempdir().unwrap();
-    let v = bad_vehicle(
-        dir.path(),
-        "z_gb = { value = 0.005788, unit = \"m\"",
-        "z_gb = { value = 0.5788, unit = \"cm\"",
-    );
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "mass.z_gb", "unit"],
-    );
+    let v =
+        bad_vehicle(dir.path(), "z_gb = { value = 0.005788, unit = \"m\"", "z_gb = { value = 0.5788, unit = \"cm\"");
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "mass.z_gb", "unit"]);
 }
 
 #[test]
 fn non_hurwitz_lambda() {
     let dir = tempfile::tempdir().unwrap();
     // lambda_2 lambda_1 = 17 * 1 < lambda_0 = 20.
-    let s = common::fig3_with(
-        dir.path(),
-        &common::paper_vehicle(),
-        &[("lambda_1 = 64.0", "lambda_1 = 1.0")],
-    );
-    assert_clean_error(
-        &run_args(&s, &dir.path().join("out")),
-        &["scenario.toml", "controller.lambda", "Hurwitz"],
-    );
+    let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("lambda_1 = 64.0", "lambda_1 = 1.0")]);
+    assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "controller.lambda", "Hurwitz"]);
 }
 
 #[test]
@@ -139,15 +104,8 @@ fn non_positive_epsilon() {
     let dir = tempfile::tempdir().unwrap();
     for eps in ["0.0", "-0.01"] {
         let line = format!("\nepsilon = {eps}");
-        let s = common::fig3_with(
-            dir.path(),
-            &common::paper_vehicle(),
-            &[("\nepsilon = 0.01", line.as_str())],
-        );
-        assert_clean_error(
-            &run_args(&s, &dir.path().join("out")),
-            &["scenario.toml", "controller.epsilon"],
-        );
+        let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("\nepsilon = 0.01", line.as_str())]);
+        assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "controller.epsilon"]);
     }
 }
 
@@ -159,20 +117,14 @@ fn unknown_plant_coefficient() {
         &common::paper_vehicle(),
         &[("[simulation]", "[plant]\nscale = { z_v = 1.1 }\n\n[simulation]")],
     );
-    assert_clean_error(
-        &run_args(&s, &dir.path().join("out")),
-        &["scenario.toml", "plant.scale.z_v"],
-    );
+    assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "plant.scale.z_v"]);
 }
 
 #[test]
 fn vehicle_without_unstable_zero_or_not_controllable() {
     let dir = tempfile::tempdir().unwrap();
     let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = -0.314e-2");
-    assert_clean_error(
-        &["analyze", v.to_str().unwrap()],
-        &["vehicle.toml", "right-half-plane zero"],
-    );
+    assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "right-half-plane zero"]);
     let v = bad_vehicle(dir.path(), "z_delta = { value = 0.3398", "z_delta = { value = 0.0");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "not controllable"]);
 }

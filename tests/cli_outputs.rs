@@ -6,10 +6,7 @@ mod common;
 use std::process::Command;
 
 fn cli(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(args)
-        .output()
-        .unwrap()
+    Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap()
 }
 
 #[test]
@@ -35,25 +32,12 @@ fn analyze_json_has_the_documented_keys() {
 fn run_writes_timeseries_summary_and_fig3_panels() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("fig3");
-    let out = cli(&[
-        "run",
-        common::paper_scenario("fig3_nominal").to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let out =
+        cli(&["run", common::paper_scenario("fig3_nominal").to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    for col in [
-        "t_s",
-        "z_m",
-        "w_m_s",
-        "q_rad_s",
-        "theta_rad",
-        "z_a_m",
-        "y_r_m",
-        "delta_m",
-    ] {
+    for col in ["t_s", "z_m", "w_m_s", "q_rad_s", "theta_rad", "z_a_m", "y_r_m", "delta_m"] {
         assert!(header.contains(&col), "{col}");
     }
     assert_eq!(csv.lines().count(), 4002);
@@ -75,12 +59,9 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 20_000, "a drawn figure, not an empty canvas");
     let svg = std::fs::read_to_string(out_dir.join("figure.svg")).unwrap();
-    for panel in [
-        "(a) output z_a, depth z, reference y_r",
-        "(b) heave velocity and pitch rate",
-        "(c) camber",
-        "(d) pitch angle",
-    ] {
+    for panel in
+        ["(a) output z_a, depth z, reference y_r", "(b) heave velocity and pitch rate", "(c) camber", "(d) pitch angle"]
+    {
         assert!(svg.contains(panel), "{panel}");
     }
     assert!(svg.contains("camber δ [mm]") && svg.contains("pitch θ [deg]"));
@@ -98,14 +79,7 @@ fn paper_runs_all_six_scenarios_and_reports_them() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    for name in [
-        "fig3_nominal",
-        "fig3_slow",
-        "fig4_large",
-        "fig5_plus25",
-        "fig5_minus25",
-        "fig6_waves",
-    ] {
+    for name in ["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"] {
         assert!(dir.path().join(name).join("summary.json").exists(), "{name}");
         assert!(report.contains(&format!("## {name}")), "{name}");
     }
@@ -120,10 +94,7 @@ fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
     let s = common::fig3_with(
         dir.path(),
         &common::paper_vehicle(),
-        &[
-            ("\nepsilon = 0.01", "\nepsilon = 0.01\ncamber_limit_m = 0.002"),
-            ("duration_s = 40.0", "duration_s = 60.0"),
-        ],
+        &[("\nepsilon = 0.01", "\nepsilon = 0.01\ncamber_limit_m = 0.002"), ("duration_s = 40.0", "duration_s = 60.0")],
     );
     let out_dir = dir.path().join("out");
     let out = cli(&["run", s.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);

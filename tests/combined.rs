@@ -19,13 +19,7 @@ fn run(name: &str) -> (Scenario, RunResult) {
 
 #[test]
 fn all_five_run_stable_with_bounded_depth_error_and_st_in_limits() {
-    for name in [
-        "waves_depth_change",
-        "waves_plus25",
-        "waves_minus25",
-        "pitch_setpoint",
-        "waves_foils_passive",
-    ] {
+    for name in ["waves_depth_change", "waves_plus25", "waves_minus25", "pitch_setpoint", "waves_foils_passive"] {
         let (s, r) = run(name);
         assert_eq!(r.samples.last().unwrap().t, s.sampling.t_end, "{name} ran to the end");
         let m = r.summary.combined.as_ref().unwrap();
@@ -36,18 +30,9 @@ fn all_five_run_stable_with_bounded_depth_error_and_st_in_limits() {
             m.strouhal_min,
             m.strouhal_max
         );
-        let after: f64 = r
-            .samples
-            .iter()
-            .filter(|x| x.t >= 20.0)
-            .map(|x| (x.z - x.y_r).abs())
-            .fold(0.0, f64::max);
+        let after: f64 = r.samples.iter().filter(|x| x.t >= 20.0).map(|x| (x.z - x.y_r).abs()).fold(0.0, f64::max);
         assert!(after < 0.05, "{name}: depth error after the transient {after}");
-        assert!(
-            m.estimate_max_abs < 100.0,
-            "{name}: estimates bounded, {}",
-            m.estimate_max_abs
-        );
+        assert!(m.estimate_max_abs < 100.0, "{name}: estimates bounded, {}", m.estimate_max_abs);
     }
 }
 
@@ -56,10 +41,8 @@ fn the_estimator_learns_on_the_nominal_and_plus_25_plants() {
     for name in ["waves_depth_change", "waves_plus25"] {
         let (_, r) = run(name);
         let m = r.summary.combined.unwrap();
-        let (first, last) = (
-            m.prediction_error_first_quarter_rad.unwrap(),
-            m.prediction_error_last_quarter_rad.unwrap(),
-        );
+        let (first, last) =
+            (m.prediction_error_first_quarter_rad.unwrap(), m.prediction_error_last_quarter_rad.unwrap());
         assert!(last < first, "{name}: prediction error {first} -> {last}");
     }
 }
@@ -116,15 +99,8 @@ fn tip_travel_changes_only_on_cycle_boundaries_for_any_step() {
                 changes += 1;
                 // A cycle boundary k T_p lies in (t_prev, t].
                 let k = (w[1].t / period).floor();
-                let boundary = [k, k + 1.0]
-                    .map(|k| k * period)
-                    .into_iter()
-                    .any(|b| w[0].t < b && b <= w[1].t);
-                assert!(
-                    boundary,
-                    "{integrator}: A changed between t = {} and {}",
-                    w[0].t, w[1].t
-                );
+                let boundary = [k, k + 1.0].map(|k| k * period).into_iter().any(|b| w[0].t < b && b <= w[1].t);
+                assert!(boundary, "{integrator}: A changed between t = {} and {}", w[0].t, w[1].t);
             }
         }
         assert!(changes > 10, "{integrator}: the foils were driven ({changes} changes)");

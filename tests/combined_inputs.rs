@@ -21,12 +21,7 @@ fn scenario_with(dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
 
 fn assert_error(path: &Path, needles: &[&str]) {
     let out = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args([
-            "run",
-            path.to_str().unwrap(),
-            "--out",
-            path.with_extension("out").to_str().unwrap(),
-        ])
+        .args(["run", path.to_str().unwrap(), "--out", path.with_extension("out").to_str().unwrap()])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
@@ -60,10 +55,7 @@ fn tabulated_vehicle(dir: &Path, table: &str) -> PathBuf {
     std::fs::write(dir.join("foils.csv"), table).unwrap();
     common::edited(
         &common::paper_vehicle(),
-        &[(
-            "model = \"quasi_steady\"",
-            "model = \"tabulated\"\ntable = \"foils.csv\"",
-        )],
+        &[("model = \"quasi_steady\"", "model = \"tabulated\"\ntable = \"foils.csv\"")],
         dir,
         "vehicle.toml",
     )
@@ -75,10 +67,7 @@ const HEADER: &str = "st,f10_n,f11_n,m10_nm,m11_nm,f20_n,f21_n,m20_nm,m21_nm\n";
 fn a_foil_table_must_be_monotonic_with_two_rows() {
     let dir = tempfile::tempdir().unwrap();
     for (body, needle) in [
-        (
-            "0.0,0,0,0,0,0,0,0,0\n0.3,1,1,1,1,1,1,1,1\n0.2,2,2,2,2,2,2,2,2\n",
-            "not monotonic",
-        ),
+        ("0.0,0,0,0,0,0,0,0,0\n0.3,1,1,1,1,1,1,1,1\n0.2,2,2,2,2,2,2,2,2\n", "not monotonic"),
         ("0.0,0,0,0,0,0,0,0,0\n", "at least two rows"),
     ] {
         let v = tabulated_vehicle(dir.path(), &format!("{HEADER}{body}"));
@@ -103,10 +92,7 @@ fn a_table_sampled_from_the_default_model_reproduces_it() {
     for i in 0..=100 {
         let st = i as f64 * 0.006;
         let (a, b) = (default.terms(0, st), default.terms(1, st));
-        csv += &format!(
-            "{st},{},{},{},{},{},{},{},{}\n",
-            a.f0, a.f1, a.m0, a.m1, b.f0, b.f1, b.m0, b.m1
-        );
+        csv += &format!("{st},{},{},{},{},{},{},{},{}\n", a.f0, a.f1, a.m0, a.m1, b.f0, b.f1, b.m0, b.m1);
     }
     std::fs::write(dir.path().join("t.csv"), csv).unwrap();
     let table = FoilCoefficientModel::Tabulated(Tabulated::load(&dir.path().join("t.csv")).unwrap());
@@ -147,9 +133,7 @@ fn arma_predictor_reproduces_the_state_space_recursion() {
             let pred = p.v[0] * th[n - 1]
                 + p.v[1] * th[n - 2]
                 + p.v[2] * th[n - 3]
-                + (0..3)
-                    .map(|j| p.beta[j][0] * u[n - j][0] + p.beta[j][1] * u[n - j][1])
-                    .sum::<f64>();
+                + (0..3).map(|j| p.beta[j][0] * u[n - j][0] + p.beta[j][1] * u[n - j][1]).sum::<f64>();
             assert!((pred - th[n]).abs() < 1e-12, "k={k}: {pred} vs {}", th[n]);
         }
     }
@@ -159,9 +143,6 @@ fn arma_predictor_reproduces_the_state_space_recursion() {
 #[test]
 fn combined_scenarios_need_foils() {
     let dir = tempfile::tempdir().unwrap();
-    let p = scenario_with(
-        dir.path(),
-        &[("[foils]\nfrequency_hz = 10.0", "[unused]\nfrequency_hz = 10.0")],
-    );
+    let p = scenario_with(dir.path(), &[("[foils]\nfrequency_hz = 10.0", "[unused]\nfrequency_hz = 10.0")]);
     assert!(Scenario::load(&p).is_err());
 }

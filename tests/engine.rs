@@ -26,11 +26,7 @@ fn max_z_diff(a: &[Sample], b: &[Sample]) -> f64 {
 
 #[test]
 fn rk4_and_dopri_agree_with_a_tight_reference() {
-    let reference = run_with(Integrator::Dopri5(Tolerances {
-        rtol: 1e-12,
-        atol: 1e-14,
-        ..Default::default()
-    }));
+    let reference = run_with(Integrator::Dopri5(Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() }));
     let rk4 = run_with(Integrator::Rk4 { step: 1e-3 });
     let rk4_coarse = run_with(Integrator::Rk4 { step: 4e-3 });
     let dopri = run_with(Integrator::Dopri5(Tolerances::default()));
@@ -54,16 +50,11 @@ fn reruns_are_bit_identical() {
     let s = Scenario::load(&common::paper_scenario("fig6_waves")).unwrap();
     let (a, b) = (s.run().unwrap(), s.run().unwrap());
     let bits = |v: &[Sample]| -> Vec<u64> {
-        v.iter()
-            .flat_map(|s| [s.t, s.z, s.w, s.q, s.theta, s.delta, s.z_a, s.s].map(f64::to_bits))
-            .collect()
+        v.iter().flat_map(|s| [s.t, s.z, s.w, s.q, s.theta, s.delta, s.z_a, s.s].map(f64::to_bits)).collect()
     };
     assert_eq!(bits(&a.samples), bits(&b.samples));
     assert_eq!(to_csv(&a.samples, 1.0).unwrap(), to_csv(&b.samples, 1.0).unwrap());
-    assert_eq!(
-        serde_json::to_vec(&a.summary).unwrap(),
-        serde_json::to_vec(&b.summary).unwrap()
-    );
+    assert_eq!(serde_json::to_vec(&a.summary).unwrap(), serde_json::to_vec(&b.summary).unwrap());
 }
 
 #[test]
@@ -73,19 +64,12 @@ fn second_order_command_and_sign_switching_run() {
         dir.path(),
         &common::paper_vehicle(),
         &[
-            (
-                "kind = \"fourth_order\"\nlambda_c = 0.45",
-                "kind = \"second_order\"\nzeta = 1.0\nomega_rad_s = 0.6",
-            ),
+            ("kind = \"fourth_order\"\nlambda_c = 0.45", "kind = \"second_order\"\nzeta = 1.0\nomega_rad_s = 0.6"),
             ("switching = \"saturation\"", "switching = \"sign\""),
         ],
     );
     let r = Scenario::load(&s).unwrap().run().unwrap();
-    assert!(
-        (r.summary.final_depth_m - 1.0).abs() < 5e-3,
-        "{}",
-        r.summary.final_depth_m
-    );
+    assert!((r.summary.final_depth_m - 1.0).abs() < 5e-3, "{}", r.summary.final_depth_m);
 }
 
 #[test]
@@ -99,9 +83,6 @@ fn a_vanishing_b_star_stops_the_run_with_time_and_state() {
     );
     let err = Scenario::load(&s).unwrap().run().unwrap_err();
     let msg = err.to_string();
-    assert!(
-        msg.contains("b*(x)") && msg.contains("t = ") && msg.contains("theta="),
-        "{msg}"
-    );
+    assert!(msg.contains("b*(x)") && msg.contains("t = ") && msg.contains("theta="), "{msg}");
     assert!(!err.partial.is_empty());
 }

@@ -13,10 +13,7 @@ fn controller() -> (DorsalOnlyController, VehicleModel) {
     let p = VehicleParams::load(&common::paper_vehicle()).unwrap();
     let model = VehicleModel::new(&p);
     let a = analyze(&model).unwrap();
-    (
-        DorsalOnlyController::new(model.clone(), &a, DorsalOnlyGains::default()).unwrap(),
-        model,
-    )
+    (DorsalOnlyController::new(model.clone(), &a, DorsalOnlyGains::default()).unwrap(), model)
 }
 
 fn along(x: [f64; 4], v: [f64; 4], h: f64) -> [f64; 4] {

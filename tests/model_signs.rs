@@ -30,21 +30,10 @@ fn hydrostatics_restore_pitch_and_munk_moment_destabilises() {
     let expected = -m.weight * m.z_gb * 0.1f64.sin();
     assert!(f[2] < 0.0, "restoring q' = {}", f[2]);
     // Only the restoring moment acts at w = q = 0: q' = (inverse inertia) * (-W z_GB sin theta).
-    let per_moment = m.rhs(
-        [0.0; 4],
-        Forcing {
-            heave: 0.0,
-            pitch: 1.0,
-            zdot_fluid: 0.0,
-        },
-    )[2];
+    let per_moment = m.rhs([0.0; 4], Forcing { heave: 0.0, pitch: 1.0, zdot_fluid: 0.0 })[2];
     assert!((f[2] - per_moment * expected).abs() < 1e-12);
     let g = m.drift([0.0, 0.01, 0.0, 0.0]);
-    assert!(
-        g[2] > 0.0,
-        "positive M_w: downward w pitches the nose up, q' = {}",
-        g[2]
-    );
+    assert!(g[2] > 0.0, "positive M_w: downward w pitches the nose up, q' = {}", g[2]);
 }
 
 #[test]
@@ -57,14 +46,7 @@ fn crossflow_drag_opposes_heave_quadratically() {
     assert!(drag(0.2) < 0.0 && drag(-0.2) > 0.0);
     assert!((drag(0.4) / drag(0.2) - 4.0).abs() < 1e-9);
     // Exact value: 1/2 rho C_D b L w^2 through the heave mass.
-    let per_force = with.rhs(
-        [0.0; 4],
-        Forcing {
-            heave: 1.0,
-            pitch: 0.0,
-            zdot_fluid: 0.0,
-        },
-    )[1];
+    let per_force = with.rhs([0.0; 4], Forcing { heave: 1.0, pitch: 0.0, zdot_fluid: 0.0 })[1];
     let force = 0.5 * 1025.9 * 1.0 * 0.0956 * 1.282 * 0.04;
     assert!((drag(0.2) + per_force * force).abs() < 1e-12);
 }
@@ -72,14 +54,7 @@ fn crossflow_drag_opposes_heave_quadratically() {
 #[test]
 fn fluid_velocity_enters_the_depth_kinematics() {
     let m = model();
-    let f = m.rhs(
-        [0.0; 4],
-        Forcing {
-            heave: 0.0,
-            pitch: 0.0,
-            zdot_fluid: 0.03,
-        },
-    );
+    let f = m.rhs([0.0; 4], Forcing { heave: 0.0, pitch: 0.0, zdot_fluid: 0.03 });
     assert_eq!(f[0], 0.03);
 }
 
@@ -95,9 +70,7 @@ fn a_station_table_equal_to_the_constant_breadth_gives_the_same_model() {
         dir.path(),
         "table.toml",
     );
-    let text = std::fs::read_to_string(&table)
-        .unwrap()
-        .replace("# was: breadth", "# breadth");
+    let text = std::fs::read_to_string(&table).unwrap().replace("# was: breadth", "# breadth");
     std::fs::write(&table, text).unwrap();
     let a = model();
     let b = VehicleModel::new(&VehicleParams::load(&table).unwrap());

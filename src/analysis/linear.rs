@@ -92,47 +92,20 @@ pub fn analyze(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
     let mut poles: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
     poles.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
     let tol = 1e-9;
-    let rhp: Vec<f64> = zeros
-        .iter()
-        .filter(|z| z.im.abs() < tol && z.re > 0.0)
-        .map(|z| z.re)
-        .collect();
+    let rhp: Vec<f64> = zeros.iter().filter(|z| z.im.abs() < tol && z.re > 0.0).map(|z| z.re).collect();
     if !zeros.iter().any(|z| z.re > 0.0) {
-        return Err(AnalysisError::NoRightHalfPlaneZero {
-            zeros: format_roots(&zeros),
-        });
+        return Err(AnalysisError::NoRightHalfPlaneZero { zeros: format_roots(&zeros) });
     }
-    let lhp: Vec<f64> = zeros
-        .iter()
-        .filter(|z| z.im.abs() < tol && z.re < 0.0)
-        .map(|z| z.re)
-        .collect();
+    let lhp: Vec<f64> = zeros.iter().filter(|z| z.im.abs() < tol && z.re < 0.0).map(|z| z.re).collect();
     if zeros.len() != 2 || rhp.len() != 1 || lhp.len() != 1 {
-        return Err(AnalysisError::UnexpectedZeros {
-            zeros: format_roots(&zeros),
-        });
+        return Err(AnalysisError::UnexpectedZeros { zeros: format_roots(&zeros) });
     }
     let mu1 = rhp[0];
     let mu2 = -lhp[0];
     let k_p = *numerator.last().expect("numerator of degree 2");
     let m = Matrix4::identity() - a / mu1;
-    let c_tilde = m
-        .transpose()
-        .lu()
-        .solve(&c)
-        .ok_or(AnalysisError::SingularCTilde { mu1 })?;
-    Ok(LinearAnalysis {
-        a,
-        b,
-        poles,
-        zeros,
-        numerator,
-        denominator,
-        mu1,
-        mu2,
-        k_p,
-        c_tilde,
-    })
+    let c_tilde = m.transpose().lu().solve(&c).ok_or(AnalysisError::SingularCTilde { mu1 })?;
+    Ok(LinearAnalysis { a, b, poles, zeros, numerator, denominator, mu1, mu2, k_p, c_tilde })
 }
 
 #[cfg(test)]
@@ -152,11 +125,7 @@ mod tests {
         assert!((r.c_tilde.dot(&r.b)).abs() < 1e-12 * scale);
         assert!((r.c_tilde.dot(&(r.a * r.b))).abs() < 1e-10 * scale);
         let third = r.c_tilde.dot(&(r.a * r.a * r.b));
-        assert!(
-            (third + r.mu1 * r.k_p).abs() < 1e-9 * scale,
-            "{third} vs {}",
-            -r.mu1 * r.k_p
-        );
+        assert!((third + r.mu1 * r.k_p).abs() < 1e-9 * scale, "{third} vs {}", -r.mu1 * r.k_p);
         assert!((r.c_tilde[idx::Z] - 1.0).abs() < 1e-12);
     }
 

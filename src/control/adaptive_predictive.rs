@@ -24,12 +24,7 @@ pub struct PredictiveSettings {
 
 impl Default for PredictiveSettings {
     fn default() -> Self {
-        Self {
-            a_gain: 0.5,
-            c1: 1e-4,
-            lambda_d: 1e-3,
-            adapt: true,
-        }
+        Self { a_gain: 0.5, c1: 1e-4, lambda_d: 1e-3, adapt: true }
     }
 }
 
@@ -134,10 +129,7 @@ impl AdaptivePredictive {
             - (p.beta[1][0] * s1[0] + p.beta[1][1] * s1[1])
             - (p.beta[2][0] * s2[0] + p.beta[2][1] * s2[1]);
         self.pending = Some(th);
-        CycleUpdate {
-            prediction_error,
-            requested: one_step_ahead(p.beta[0], self.settings.lambda_d, r),
-        }
+        CycleUpdate { prediction_error, requested: one_step_ahead(p.beta[0], self.settings.lambda_d, r) }
     }
 
     /// Records the St~(k) applied this cycle and forms the regressor phi(k) of Eq. (36).
@@ -162,20 +154,9 @@ mod tests {
     #[test]
     fn projection_estimator_converges_on_a_synthetic_arma_system() {
         // theta(k+1) = v . theta-history + beta . input-history, excited by random inputs.
-        let truth = Predictor {
-            v: [0.6, -0.3, 0.1],
-            beta: [[0.5, -0.4], [0.1, 0.2], [-0.1, 0.05]],
-        };
-        let start = Predictor {
-            v: [1.0, 0.0, 0.0],
-            beta: [[0.02, -0.02], [0.0, 0.0], [0.0, 0.0]],
-        };
-        let settings = PredictiveSettings {
-            a_gain: 1.0,
-            c1: 1e-6,
-            lambda_d: 0.0,
-            adapt: true,
-        };
+        let truth = Predictor { v: [0.6, -0.3, 0.1], beta: [[0.5, -0.4], [0.1, 0.2], [-0.1, 0.05]] };
+        let start = Predictor { v: [1.0, 0.0, 0.0], beta: [[0.02, -0.02], [0.0, 0.0], [0.0, 0.0]] };
+        let settings = PredictiveSettings { a_gain: 1.0, c1: 1e-6, lambda_d: 0.0, adapt: true };
         let mut c = AdaptivePredictive::new(settings, &start).unwrap();
         let rho_true = truth.to_vector();
         let mut seed = 7u64;
@@ -187,25 +168,14 @@ mod tests {
             let applied = [lcg(&mut seed), lcg(&mut seed)];
             c.commit(applied);
             u = [applied, u[0], u[1]];
-            let phi = [
-                th[0], th[1], th[2], u[0][0], u[0][1], u[1][0], u[1][1], u[2][0], u[2][1],
-            ];
+            let phi = [th[0], th[1], th[2], u[0][0], u[0][1], u[1][0], u[1][1], u[2][0], u[2][1]];
             let next = dot9(&phi, &rho_true);
             th = [next, th[0], th[1]];
         }
-        let err: f64 = c
-            .estimate()
-            .iter()
-            .zip(rho_true)
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let err: f64 = c.estimate().iter().zip(rho_true).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
         assert!(err < 1e-3, "estimate error {err}, estimate {:?}", c.estimate());
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        assert!(
-            mean(&errors[19_900..]) < 1e-3 * mean(&errors[..100]),
-            "prediction error falls"
-        );
+        assert!(mean(&errors[19_900..]) < 1e-3 * mean(&errors[..100]), "prediction error falls");
     }
 
     #[test]
@@ -228,17 +198,9 @@ mod tests {
 
     #[test]
     fn rejects_bad_settings() {
-        let p = Predictor {
-            v: [0.0; 3],
-            beta: [[0.0; 2]; 3],
-        };
+        let p = Predictor { v: [0.0; 3], beta: [[0.0; 2]; 3] };
         for (a, c1, l) in [(0.0, 1.0, 0.0), (2.0, 1.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, -1.0)] {
-            let s = PredictiveSettings {
-                a_gain: a,
-                c1,
-                lambda_d: l,
-                adapt: true,
-            };
+            let s = PredictiveSettings { a_gain: a, c1, lambda_d: l, adapt: true };
             assert!(AdaptivePredictive::new(s, &p).is_err());
         }
     }

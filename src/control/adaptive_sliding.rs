@@ -83,31 +83,16 @@ impl AdaptiveSliding {
         ];
         for (name, value) in positive.into_iter().chain(gains.l1.iter().map(|&v| ("l1", v))) {
             if !(value > 0.0 && value.is_finite()) {
-                return Err(SlidingGainError {
-                    name,
-                    requirement: "positive",
-                    value,
-                });
+                return Err(SlidingGainError { name, requirement: "positive", value });
             }
         }
         if !(gains.k1 >= 0.0 && gains.k1.is_finite()) {
-            return Err(SlidingGainError {
-                name: "k1",
-                requirement: "non-negative",
-                value: gains.k1,
-            });
+            return Err(SlidingGainError { name: "k1", requirement: "non-negative", value: gains.k1 });
         }
-        for (name, v) in [
-            ("boundary_layer", gains.boundary_layer),
-            ("camber_limit", gains.camber_limit),
-        ] {
+        for (name, v) in [("boundary_layer", gains.boundary_layer), ("camber_limit", gains.camber_limit)] {
             if let Some(value) = v {
                 if !(value > 0.0) {
-                    return Err(SlidingGainError {
-                        name,
-                        requirement: "positive",
-                        value,
-                    });
+                    return Err(SlidingGainError { name, requirement: "positive", value });
                 }
             }
         }
@@ -137,14 +122,7 @@ impl AdaptiveSliding {
         let e = z - reference[0];
         let e_dot = -u * s_th + w * c_th - reference[1];
         let s = e_dot + g.lambda * e;
-        let w_dot = self.model.rhs(
-            *x,
-            Forcing {
-                heave: foil.0,
-                pitch: foil.1,
-                zdot_fluid: 0.0,
-            },
-        )[1];
+        let w_dot = self.model.rhs(*x, Forcing { heave: foil.0, pitch: foil.1, zdot_fluid: 0.0 })[1];
         let kinematic = -u * q * c_th - w * q * s_th - reference[2] + g.lambda * e_dot;
         let alpha = w_dot / self.b21 + kinematic / (self.b21 * c_th);
         let psi = [w, q, s_th];

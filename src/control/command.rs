@@ -77,11 +77,7 @@ impl CommandGenerator {
     pub fn reference(&self, t: f64) -> [f64; 4] {
         let t = t.max(0.0);
         match *self {
-            Self::FourthOrder {
-                lambda,
-                initial_depth,
-                target_depth,
-            } => {
+            Self::FourthOrder { lambda, initial_depth, target_depth } => {
                 let e0 = initial_depth - target_depth;
                 let tau = lambda * t;
                 let ex = (-tau).exp();
@@ -93,12 +89,7 @@ impl CommandGenerator {
                     -e0 * lambda.powi(3) * ex * (tau - t2 + t3 / 6.0),
                 ]
             }
-            Self::SecondOrder {
-                zeta,
-                omega,
-                initial_depth,
-                target_depth,
-            } => {
+            Self::SecondOrder { zeta, omega, initial_depth, target_depth } => {
                 let e0 = initial_depth - target_depth;
                 let mut out = [target_depth, 0.0, 0.0, 0.0];
                 if (zeta - 1.0).abs() < 1e-9 {
@@ -150,11 +141,7 @@ mod tests {
 
     #[test]
     fn fourth_order_starts_at_rest_and_converges() {
-        let g = CommandGenerator::FourthOrder {
-            lambda: 0.45,
-            initial_depth: 0.0,
-            target_depth: 1.0,
-        };
+        let g = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
         assert_eq!(g.reference(0.0), [0.0, 0.0, 0.0, 0.0]);
         assert!((g.reference(80.0)[0] - 1.0).abs() < 1e-9);
         check_derivatives(g);
@@ -169,12 +156,7 @@ mod tests {
     #[test]
     fn second_order_in_all_damping_regimes() {
         for zeta in [0.5, 1.0, 1.7] {
-            let g = CommandGenerator::SecondOrder {
-                zeta,
-                omega: 0.8,
-                initial_depth: 2.0,
-                target_depth: -1.0,
-            };
+            let g = CommandGenerator::SecondOrder { zeta, omega: 0.8, initial_depth: 2.0, target_depth: -1.0 };
             let r0 = g.reference(0.0);
             assert!((r0[0] - 2.0).abs() < 1e-12 && r0[1].abs() < 1e-12);
             assert!((g.reference(60.0)[0] + 1.0).abs() < 1e-6);
@@ -184,18 +166,9 @@ mod tests {
 
     #[test]
     fn rejects_non_positive_parameters() {
-        let g = CommandGenerator::FourthOrder {
-            lambda: 0.0,
-            initial_depth: 0.0,
-            target_depth: 1.0,
-        };
+        let g = CommandGenerator::FourthOrder { lambda: 0.0, initial_depth: 0.0, target_depth: 1.0 };
         assert!(g.validate().is_err());
-        let g = CommandGenerator::SecondOrder {
-            zeta: -1.0,
-            omega: 1.0,
-            initial_depth: 0.0,
-            target_depth: 1.0,
-        };
+        let g = CommandGenerator::SecondOrder { zeta: -1.0, omega: 1.0, initial_depth: 0.0, target_depth: 1.0 };
         assert!(g.validate().is_err());
     }
 }

@@ -8,7 +8,7 @@
 //! crossflow and restoring terms included. The surface is Eq. (52) and the law Eq. (56).
 
 use crate::analysis::LinearAnalysis;
-use crate::math::dual::{seed, Dual, Scalar};
+use crate::math::dual::{seed, Dual2, Scalar};
 use crate::vehicle::VehicleModel;
 
 /// The switching function of Eq. (56).
@@ -153,29 +153,17 @@ impl DorsalOnlyController {
         }
         for (name, value) in [("k1", gains.k1), ("k2", gains.k2)] {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(ControlError::BadGain {
-                    name,
-                    requirement: "non-negative and finite",
-                    value,
-                });
+                return Err(ControlError::BadGain { name, requirement: "non-negative and finite", value });
             }
         }
         if let Switching::Saturation { epsilon } = gains.switching {
             if !(epsilon > 0.0 && epsilon.is_finite()) {
-                return Err(ControlError::BadGain {
-                    name: "epsilon",
-                    requirement: "positive",
-                    value: epsilon,
-                });
+                return Err(ControlError::BadGain { name: "epsilon", requirement: "positive", value: epsilon });
             }
         }
         if let Some(limit) = gains.camber_limit {
             if !(limit > 0.0) {
-                return Err(ControlError::BadGain {
-                    name: "camber_limit",
-                    requirement: "positive",
-                    value: limit,
-                });
+                return Err(ControlError::BadGain { name: "camber_limit", requirement: "positive", value: limit });
             }
         }
         if !(gains.min_b_star_fraction >= 0.0 && gains.min_b_star_fraction < 1.0) {
@@ -185,13 +173,8 @@ impl DorsalOnlyController {
                 value: gains.min_b_star_fraction,
             });
         }
-        let mut ctrl = Self {
-            model,
-            c_tilde: analysis.c_tilde.into(),
-            b: analysis.b.into(),
-            gains,
-            b_star_threshold: 0.0,
-        };
+        let mut ctrl =
+            Self { model, c_tilde: analysis.c_tilde.into(), b: analysis.b.into(), gains, b_star_threshold: 0.0 };
         ctrl.b_star_threshold = gains.min_b_star_fraction * ctrl.lie_terms([0.0; 4]).b_star.abs();
         Ok(ctrl)
     }
@@ -211,28 +194,24 @@ impl DorsalOnlyController {
         dot(&self.c_tilde, x)
     }
 
-    /// xi_3 = L_f² (C~x) at a point of any scalar type: `C~ J_f(x) f(x)` as a directional derivative.
-    fn xi3<T: Scalar>(&self, x: [T; 4]) -> T {
-        let f = self.model.drift(x);
-        let fd = self.model.drift(seed(x, f));
-        dot_dual(&self.c_tilde, &fd).eps
-    }
-
     /// xi_2 = L_f (C~x) = C~ f(x).
     pub fn xi2(&self, x: [f64; 4]) -> f64 {
         dot(&self.c_tilde, &self.model.drift(x))
     }
 
-    /// All Lie terms at `x`, exact to round-off.
+    /// All Lie terms at `x`, exact to round-off. One pass at the point `x + ε_1 f + ε_2 b`
+    /// (two-direction duals) gives xi_3 and, as its two derivative parts, a* = L_f xi_3 and
+    /// b* = L_b xi_3; psi_u = L_b xi_2 comes from the same pass.
     pub fn lie_terms(&self, x: [f64; 4]) -> LieTerms {
         let f = self.model.drift(x);
-        let along_f = self.xi3::<Dual<f64>>(seed(x, f));
-        let along_b = self.xi3::<Dual<f64>>(seed(x, self.b));
-        let psi_u = dot_dual(&self.c_tilde, &self.model.drift(seed(x, self.b))).eps;
+        let y: [Dual2<f64>; 4] = std::array::from_fn(|i| Dual2::new(x[i], [f[i], self.b[i]]));
+        let fy = self.model.drift(y);
+        let along = dot_dual(&self.c_tilde, &self.model.drift(seed(y, fy))).eps;
+        let psi_u = dot_dual(&self.c_tilde, &fy).eps[1];
         LieTerms {
-            xi: [dot(&self.c_tilde, &x), dot(&self.c_tilde, &f), along_f.re],
-            a_star: along_f.eps,
-            b_star: along_b.eps,
+            xi: [dot(&self.c_tilde, &x), dot(&self.c_tilde, &f), along.re],
+            a_star: along.eps[0],
+            b_star: along.eps[1],
             psi_u,
         }
     }
@@ -242,17 +221,10 @@ impl DorsalOnlyController {
     pub fn camber(&self, x: &[f64; 4], integral: f64, reference: &[f64; 4]) -> Result<DorsalOutput, ControlError> {
         let lie = self.lie_terms(*x);
         if !(lie.b_star.abs() > self.b_star_threshold) {
-            return Err(ControlError::BStarTooSmall {
-                b_star: lie.b_star,
-                threshold: self.b_star_threshold,
-            });
+            return Err(ControlError::BStarTooSmall { b_star: lie.b_star, threshold: self.b_star_threshold });
         }
         let [l0, l1, l2] = self.gains.lambda;
-        let e = [
-            lie.xi[0] - reference[0],
-            lie.xi[1] - reference[1],
-            lie.xi[2] - reference[2],
-        ];
+        let e = [lie.xi[0] - reference[0], lie.xi[1] - reference[1], lie.xi[2] - reference[2]];
         let s = e[2] + l2 * e[1] + l1 * e[0] + l0 * integral;
         let v = -lie.a_star + reference[3]
             - l2 * e[2]
@@ -265,12 +237,7 @@ impl DorsalOnlyController {
             Some(limit) => delta_unlimited.clamp(-limit, limit),
             None => delta_unlimited,
         };
-        Ok(DorsalOutput {
-            delta,
-            delta_unlimited,
-            s,
-            lie,
-        })
+        Ok(DorsalOutput { delta, delta_unlimited, s, lie })
     }
 }
 

@@ -42,17 +42,12 @@ impl Predictor {
     /// The parameter vector rho_o of Eq. (36): (v_0, v_1, v_2, beta_0, beta_1, beta_2).
     pub fn to_vector(&self) -> [f64; 9] {
         let b = &self.beta;
-        [
-            self.v[0], self.v[1], self.v[2], b[0][0], b[0][1], b[1][0], b[1][1], b[2][0], b[2][1],
-        ]
+        [self.v[0], self.v[1], self.v[2], b[0][0], b[0][1], b[1][0], b[1][1], b[2][0], b[2][1]]
     }
 
     /// The inverse of [`Predictor::to_vector`].
     pub fn from_vector(p: &[f64; 9]) -> Self {
-        Self {
-            v: [p[0], p[1], p[2]],
-            beta: [[p[3], p[4]], [p[5], p[6]], [p[7], p[8]]],
-        }
+        Self { v: [p[0], p[1], p[2]], beta: [[p[3], p[4]], [p[5], p[6]], [p[7], p[8]]] }
     }
 }
 
@@ -119,11 +114,7 @@ impl PitchModel {
         let (b32, b33) = (b[(2, 1)], b[(2, 2)]);
         let effectiveness: [Effectiveness; 2] = std::array::from_fn(|i| {
             let s = foils.model.slopes(i, foils.st_star);
-            Effectiveness {
-                c0: b33 * s.m0 + b32 * s.f0,
-                c1: b33 * s.m1 + b32 * s.f1,
-                alpha: foils.phases[i],
-            }
+            Effectiveness { c0: b33 * s.m0 + b32 * s.f0, c1: b33 * s.m1 + b32 * s.f1, alpha: foils.phases[i] }
         });
         let a_c = (a_p * period).exp();
         let mut b_c = Matrix2::zeros();
@@ -212,11 +203,7 @@ mod tests {
     #[test]
     fn closed_form_b_c_matches_brute_force_quadrature() {
         let a = Matrix2::new(-6.8, 50.0, 1.0, 0.0);
-        let e = Effectiveness {
-            c0: 0.7,
-            c1: -2.3,
-            alpha: 0.4,
-        };
+        let e = Effectiveness { c0: 0.7, c1: -2.3, alpha: 0.4 };
         let (omega, t) = (31.4, 2.0 * std::f64::consts::PI / 31.4);
         let exact = forced_response(&a, &e, omega, t);
         let n = 4000;

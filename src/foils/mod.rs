@@ -70,23 +70,13 @@ impl QuasiSteady {
         let b = self.incidence[foil];
         let f0 = -self.q_s * (2.0 * PI * b + PI.powi(3) * st * st * b.sin());
         let f1 = self.q_s * 2.0 * PI * PI * st;
-        FoilTerms {
-            f0,
-            f1,
-            m0: -self.x_f * f0,
-            m1: -self.x_f * f1,
-        }
+        FoilTerms { f0, f1, m0: -self.x_f * f0, m1: -self.x_f * f1 }
     }
     fn slopes(&self, foil: usize, st: f64) -> FoilTerms {
         let b = self.incidence[foil];
         let f0 = -self.q_s * 2.0 * PI.powi(3) * st * b.sin();
         let f1 = self.q_s * 2.0 * PI * PI;
-        FoilTerms {
-            f0,
-            f1,
-            m0: -self.x_f * f0,
-            m1: -self.x_f * f1,
-        }
+        FoilTerms { f0, f1, m0: -self.x_f * f0, m1: -self.x_f * f1 }
     }
 }
 
@@ -100,27 +90,18 @@ fn lerp(a: &FoilTerms, b: &FoilTerms, w: f64) -> FoilTerms {
 }
 
 fn slope(a: &FoilTerms, b: &FoilTerms, h: f64) -> FoilTerms {
-    FoilTerms {
-        f0: (b.f0 - a.f0) / h,
-        f1: (b.f1 - a.f1) / h,
-        m0: (b.m0 - a.m0) / h,
-        m1: (b.m1 - a.m1) / h,
-    }
+    FoilTerms { f0: (b.f0 - a.f0) / h, f1: (b.f1 - a.f1) / h, m0: (b.m0 - a.m0) / h, m1: (b.m1 - a.m1) / h }
 }
 
 /// The CSV header of a foil table.
-pub const TABLE_COLUMNS: [&str; 9] = [
-    "st", "f10_n", "f11_n", "m10_nm", "m11_nm", "f20_n", "f21_n", "m20_nm", "m21_nm",
-];
+pub const TABLE_COLUMNS: [&str; 9] = ["st", "f10_n", "f11_n", "m10_nm", "m11_nm", "f20_n", "f21_n", "m20_nm", "m21_nm"];
 
 impl Tabulated {
     /// Reads a table with the columns of [`TABLE_COLUMNS`]; St must increase strictly, two rows at least.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let bad = |field: &str, problem: String| ConfigError::invalid(path, field, problem);
-        let mut reader = csv::Reader::from_path(path).map_err(|e| ConfigError::Io {
-            file: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let mut reader = csv::Reader::from_path(path)
+            .map_err(|e| ConfigError::Io { file: path.to_path_buf(), message: e.to_string() })?;
         let header = reader.headers().map_err(|e| bad("header", e.to_string()))?.clone();
         let names: Vec<&str> = header.iter().map(str::trim).collect();
         if names != TABLE_COLUMNS {
@@ -132,23 +113,12 @@ impl Tabulated {
             let rec = rec.map_err(|e| bad(&format!("line {line}"), e.to_string()))?;
             let mut v = [0.0; 9];
             for (j, cell) in rec.iter().enumerate().take(9) {
-                v[j] = cell
-                    .trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        bad(
-                            &format!("line {line}, column {}", TABLE_COLUMNS[j]),
-                            format!("not a finite number: {cell:?}"),
-                        )
-                    })?;
+                v[j] = cell.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                    bad(&format!("line {line}, column {}", TABLE_COLUMNS[j]), format!("not a finite number: {cell:?}"))
+                })?;
             }
             if rec.len() != 9 {
-                return Err(bad(
-                    &format!("line {line}"),
-                    format!("expected 9 columns, got {}", rec.len()),
-                ));
+                return Err(bad(&format!("line {line}"), format!("expected 9 columns, got {}", rec.len())));
             }
             if let Some(&prev) = st.last() {
                 if v[0] <= prev {
@@ -160,25 +130,12 @@ impl Tabulated {
             }
             st.push(v[0]);
             rows.push([
-                FoilTerms {
-                    f0: v[1],
-                    f1: v[2],
-                    m0: v[3],
-                    m1: v[4],
-                },
-                FoilTerms {
-                    f0: v[5],
-                    f1: v[6],
-                    m0: v[7],
-                    m1: v[8],
-                },
+                FoilTerms { f0: v[1], f1: v[2], m0: v[3], m1: v[4] },
+                FoilTerms { f0: v[5], f1: v[6], m0: v[7], m1: v[8] },
             ]);
         }
         if st.len() < 2 {
-            return Err(bad(
-                "rows",
-                format!("a foil table needs at least two rows, got {}", st.len()),
-            ));
+            return Err(bad("rows", format!("a foil table needs at least two rows, got {}", st.len())));
         }
         Ok(Self { st, rows })
     }
@@ -199,13 +156,7 @@ impl Tabulated {
     }
 
     fn slopes(&self, foil: usize, st: f64) -> FoilTerms {
-        let seg = |i: usize| {
-            slope(
-                &self.rows[i - 1][foil],
-                &self.rows[i][foil],
-                self.st[i] - self.st[i - 1],
-            )
-        };
+        let seg = |i: usize| slope(&self.rows[i - 1][foil], &self.rows[i][foil], self.st[i] - self.st[i - 1]);
         let i = self.segment(st);
         // On an interior node the two neighbouring slopes are averaged.
         match self.st.iter().position(|&s| s == st) {
@@ -220,11 +171,7 @@ impl FoilCoefficientModel {
     pub fn from_vehicle(params: &crate::vehicle::VehicleParams, vehicle_file: &Path) -> Result<Self, ConfigError> {
         use crate::vehicle::FoilModelKind;
         let f = params.foils.as_ref().ok_or_else(|| {
-            ConfigError::invalid(
-                vehicle_file,
-                "foils",
-                "missing: this controller needs the vehicle's caudal foils",
-            )
+            ConfigError::invalid(vehicle_file, "foils", "missing: this controller needs the vehicle's caudal foils")
         })?;
         Ok(match f.model {
             FoilModelKind::QuasiSteady => {
@@ -345,11 +292,7 @@ mod tests {
 
     #[test]
     fn quasi_steady_slopes_match_differences_and_are_nonzero_at_the_operating_point() {
-        let q = QuasiSteady {
-            q_s: 10.0,
-            incidence: [0.17, -0.17],
-            x_f: -0.64,
-        };
+        let q = QuasiSteady { q_s: 10.0, incidence: [0.17, -0.17], x_f: -0.64 };
         let m = FoilCoefficientModel::QuasiSteady(q);
         let (st, h) = (0.25, 1e-6);
         for foil in 0..2 {
@@ -359,19 +302,12 @@ mod tests {
             assert!(((b.m1 - a.m1) / (2.0 * h) - d.m1).abs() < 1e-6);
             assert!(d.f0.abs() > 1.0);
         }
-        assert!(
-            m.slopes(0, st).m0 * m.slopes(1, st).m0 < 0.0,
-            "the two foils pitch opposite ways"
-        );
+        assert!(m.slopes(0, st).m0 * m.slopes(1, st).m0 < 0.0, "the two foils pitch opposite ways");
     }
 
     #[test]
     fn clapping_cancels_the_fundamental_of_equal_foils() {
-        let q = QuasiSteady {
-            q_s: 10.0,
-            incidence: [0.17, -0.17],
-            x_f: -0.64,
-        };
+        let q = QuasiSteady { q_s: 10.0, incidence: [0.17, -0.17], x_f: -0.64 };
         let pair = FoilPair {
             model: FoilCoefficientModel::QuasiSteady(q),
             omega: 10.0 * PI,

@@ -14,25 +14,25 @@ static REGISTER: Once = Once::new();
 
 const WIDTH: u32 = 1200;
 const ROW_HEIGHT: u32 = 450;
-const PALETTE: [RGBColor; 4] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-];
+const PALETTE: [RGBColor; 4] =
+    [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 
 /// One curve of a panel.
 pub struct Series {
     /// Legend text.
     pub label: String,
-    /// (t (s), value) points.
+    /// (x, y) points; x is time in the run figures.
     pub points: Vec<(f64, f64)>,
+    /// Draw markers instead of a line (scatter plots).
+    pub markers: bool,
 }
 
 /// One panel of a figure.
 pub struct Panel {
     /// Panel caption, e.g. "(a) Output z_a, depth z and reference y_r".
     pub title: String,
+    /// X axis label with unit.
+    pub x_label: String,
     /// Y axis label with unit.
     pub y_label: String,
     /// Curves.
@@ -40,24 +40,18 @@ pub struct Panel {
 }
 
 fn series(samples: &[Sample], label: &str, f: impl Fn(&Sample) -> f64) -> Series {
-    Series {
-        label: label.to_string(),
-        points: samples.iter().map(|s| (s.t, f(s))).collect(),
-    }
+    Series { label: label.to_string(), points: samples.iter().map(|s| (s.t, f(s))).collect(), markers: false }
 }
 
 fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
-    Panel {
-        title: title.to_string(),
-        y_label: y_label.to_string(),
-        series,
-    }
+    Panel { title: title.to_string(), x_label: "t [s]".to_string(), y_label: y_label.to_string(), series }
 }
 
 fn per_cycle(cycles: &[CycleLog], label: &str, f: impl Fn(&CycleLog) -> Option<f64>) -> Series {
     Series {
         label: label.to_string(),
         points: cycles.iter().filter_map(|c| f(c).map(|v| (c.t, v))).collect(),
+        markers: false,
     }
 }
 
@@ -75,11 +69,7 @@ fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec
         panel(
             title,
             "depth [m]",
-            vec![
-                series(s, "z_a", |x| x.z_a),
-                series(s, "z", |x| x.z),
-                series(s, "y_r", |x| x.y_r),
-            ],
+            vec![series(s, "z_a", |x| x.z_a), series(s, "z", |x| x.z), series(s, "y_r", |x| x.y_r)],
         )
     };
     let camber = |title: &str| panel(title, "camber δ [mm]", vec![series(s, "δ", |x| x.delta * 1e3)]);
@@ -101,18 +91,11 @@ fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec
             panel(
                 "(b) output error e = z_a - y_r and depth error z_e = z - y_r",
                 "error [m]",
-                vec![
-                    series(s, "e = ξ_1", |x| x.z_a - x.y_r),
-                    series(s, "z_e", |x| x.z - x.y_r),
-                ],
+                vec![series(s, "e = ξ_1", |x| x.z_a - x.y_r), series(s, "z_e", |x| x.z - x.y_r)],
             ),
         ],
         FigureLayout::Fig6 => vec![
-            panel(
-                "(a) depth error z_e = z - y_r",
-                "z_e [m]",
-                vec![series(s, "z_e", |x| x.z - x.y_r)],
-            ),
+            panel("(a) depth error z_e = z - y_r", "z_e [m]", vec![series(s, "z_e", |x| x.z - x.y_r)]),
             panel(
                 "(b) depth z and reference y_r",
                 "depth [m]",
@@ -133,10 +116,7 @@ fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec
                 panel(
                     "(c) pitch θ and set point θ*",
                     "pitch [deg]",
-                    vec![
-                        series(s, "θ", |x| x.theta.to_degrees()),
-                        series(s, "θ*", |x| x.theta_star.to_degrees()),
-                    ],
+                    vec![series(s, "θ", |x| x.theta.to_degrees()), series(s, "θ*", |x| x.theta_star.to_degrees())],
                 ),
                 panel(
                     "(d) Strouhal numbers per cycle",
@@ -151,18 +131,12 @@ fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec
                 panel(
                     "(f) predictor estimates ρ^ (Eq. 37)",
                     "estimate [-]",
-                    names
-                        .iter()
-                        .enumerate()
-                        .map(|(i, n)| per_cycle(cycles, n, |c| Some(c.estimate[i])))
-                        .collect(),
+                    names.iter().enumerate().map(|(i, n)| per_cycle(cycles, n, |c| Some(c.estimate[i]))).collect(),
                 ),
                 panel(
                     "(g) one-step prediction error",
                     "error [deg]",
-                    vec![per_cycle(cycles, "θ~(k) - φᵀρ^", |c| {
-                        c.prediction_error.map(f64::to_degrees)
-                    })],
+                    vec![per_cycle(cycles, "θ~(k) - φᵀρ^", |c| c.prediction_error.map(f64::to_degrees))],
                 ),
             ]
         }
@@ -208,16 +182,19 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, panels: &
             .map_err(e)?;
         chart
             .configure_mesh()
-            .x_desc("t [s]")
+            .x_desc(p.x_label.as_str())
             .y_desc(p.y_label.as_str())
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(e)?;
         for (i, s) in p.series.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
-                .map_err(e)?
+            let drawn = if s.markers {
+                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 2, color.mix(0.5).filled()))).map_err(e)?
+            } else {
+                chart.draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2))).map_err(e)?
+            };
+            drawn
                 .label(s.label.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
@@ -242,19 +219,11 @@ pub fn write_figure(dir: &Path, stem: &str, title: &str, panels: &[Panel]) -> Re
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut svg = String::new();
     let height = ROW_HEIGHT * panels.len().div_ceil(2).max(1) as u32;
-    draw(
-        SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area(),
-        title,
-        panels,
-    )?;
+    draw(SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area(), title, panels)?;
     let svg_path = dir.join(format!("{stem}.svg"));
     super::write_atomic(&svg_path, svg.as_bytes()).map_err(|e| format!("{}: {e}", svg_path.display()))?;
     let png_path = dir.join(format!("{stem}.png"));
     let tmp = dir.join(format!(".{stem}.tmp{}.png", std::process::id()));
-    draw(
-        BitMapBackend::new(&tmp, (WIDTH, height)).into_drawing_area(),
-        title,
-        panels,
-    )?;
+    draw(BitMapBackend::new(&tmp, (WIDTH, height)).into_drawing_area(), title, panels)?;
     std::fs::rename(&tmp, &png_path).map_err(|e| format!("{}: {e}", png_path.display()))
 }

@@ -85,11 +85,7 @@ impl CombinedMetrics {
         let errors: Vec<f64> = cycles.iter().filter_map(|c| c.prediction_error.map(f64::abs)).collect();
         let quarter = errors.len() / 4;
         let t_end = samples.last().map_or(0.0, |s| s.t);
-        let tail: Vec<f64> = cycles
-            .iter()
-            .filter(|c| c.t >= t_end - STEADY_WINDOW_S)
-            .map(|c| c.theta_err)
-            .collect();
+        let tail: Vec<f64> = cycles.iter().filter(|c| c.t >= t_end - STEADY_WINDOW_S).map(|c| c.theta_err).collect();
         let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
         Self {
             strouhal_min: lo,
@@ -119,9 +115,7 @@ impl Summary {
             Some(_) => None,
         };
         let tail: Vec<&Sample> = samples.iter().filter(|s| s.t >= last.t - STEADY_WINDOW_S).collect();
-        let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-            (lo.min(s.z), hi.max(s.z))
-        });
+        let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.z), hi.max(s.z)));
         let max_pitch_rad = max_abs(samples, |s| s.theta);
         let second_half: Vec<&Sample> = samples.iter().filter(|s| s.t >= 0.5 * last.t).collect();
         let rms = |f: &dyn Fn(&Sample) -> f64| {
@@ -174,6 +168,25 @@ impl Summary {
         ]
     }
 
+    /// Every scalar metric a sweep records, `(key, value)`; `None` when undefined.
+    pub fn sweep_metrics(&self) -> [(&'static str, Option<f64>); 13] {
+        [
+            ("max_depth_error_m", Some(self.max_depth_error_m)),
+            ("max_output_error_m", Some(self.max_output_error_m)),
+            ("max_camber_m", Some(self.max_camber_m)),
+            ("max_pitch_deg", Some(self.max_pitch_deg)),
+            ("max_pitch_rad", Some(self.max_pitch_rad)),
+            ("settling_time_s", self.settling_time_s),
+            ("final_depth_m", Some(self.final_depth_m)),
+            ("steady_depth_oscillation_pp_m", Some(self.steady_depth_oscillation_pp_m)),
+            ("steady_pitch_amplitude_deg", Some(self.steady_pitch_amplitude_deg)),
+            ("steady_pitch_offset_deg", Some(self.steady_pitch_offset_deg)),
+            ("pitch_rms_after_deg", Some(self.pitch_rms_after_deg)),
+            ("depth_rms_after_m", Some(self.depth_rms_after_m)),
+            ("rhs_evals", Some(self.rhs_evals as f64)),
+        ]
+    }
+
     /// `(key, value)` pairs of the physical metrics, in report order.
     pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
         vec![
@@ -184,10 +197,7 @@ impl Summary {
             ("max_pitch_rad", Some(self.max_pitch_rad)),
             ("settling_time_s", self.settling_time_s),
             ("final_depth_m", Some(self.final_depth_m)),
-            (
-                "steady_depth_oscillation_pp_m",
-                Some(self.steady_depth_oscillation_pp_m),
-            ),
+            ("steady_depth_oscillation_pp_m", Some(self.steady_depth_oscillation_pp_m)),
             ("steady_pitch_amplitude_deg", Some(self.steady_pitch_amplitude_deg)),
         ]
     }

@@ -114,10 +114,16 @@ impl Scenario {
         Self::from_file(path, file)
     }
 
-    /// Builds a scenario from an already-parsed file (e.g. one modified by a sweep).
+    /// Builds a scenario from an already-parsed file.
     pub fn from_file(path: &Path, file: ScenarioFile) -> Result<Self, ConfigError> {
+        let nominal = VehicleParams::load(&resolve_beside(path, &file.vehicle))?;
+        Self::from_parts(path, file, nominal)
+    }
+
+    /// Builds a scenario from a parsed file and its already-loaded nominal vehicle
+    /// (a sweep loads the vehicle once for all samples).
+    pub fn from_parts(path: &Path, file: ScenarioFile, nominal: VehicleParams) -> Result<Self, ConfigError> {
         let vehicle_path = resolve_beside(path, &file.vehicle);
-        let nominal = VehicleParams::load(&vehicle_path)?;
         let plant = nominal.scaled(&file.plant.scale, path, "plant.scale")?;
         let nominal_model = VehicleModel::new(&nominal);
         let plant_model = VehicleModel::new(&plant);
@@ -132,19 +138,12 @@ impl Scenario {
             finite(path, "initial.theta_rad", i.theta_rad)?,
         ];
         let command = match file.command {
-            CommandSpec::FourthOrder {
-                lambda_c,
-                target_depth_m,
-            } => CommandGenerator::FourthOrder {
+            CommandSpec::FourthOrder { lambda_c, target_depth_m } => CommandGenerator::FourthOrder {
                 lambda: positive(path, "command.lambda_c", lambda_c)?,
                 initial_depth: initial[0],
                 target_depth: finite(path, "command.target_depth_m", target_depth_m)?,
             },
-            CommandSpec::SecondOrder {
-                zeta,
-                omega_rad_s,
-                target_depth_m,
-            } => CommandGenerator::SecondOrder {
+            CommandSpec::SecondOrder { zeta, omega_rad_s, target_depth_m } => CommandGenerator::SecondOrder {
                 zeta: positive(path, "command.zeta", zeta)?,
                 omega: positive(path, "command.omega_rad_s", omega_rad_s)?,
                 initial_depth: initial[0],
@@ -159,12 +158,7 @@ impl Scenario {
                     return Err(ConfigError::invalid(path, "foils", "the dorsal-only controller keeps the caudal fins inactive; remove [foils] or use kind = \"combined\""));
                 }
                 let controller = Self::dorsal_only(path, "controller", spec, nominal_model, &analysis)?;
-                ClosedLoop::DorsalOnly(DorsalLoop {
-                    plant: plant_model,
-                    controller,
-                    command,
-                    waves,
-                })
+                ClosedLoop::DorsalOnly(DorsalLoop { plant: plant_model, controller, command, waves })
             }
             ControllerSpec::Combined(spec) => {
                 let foils_spec = file.foils.as_ref().ok_or_else(|| {
@@ -181,12 +175,8 @@ impl Scenario {
                 let pitch = match &spec.pitch {
                     PitchSpec::Held => PitchLaw::Held,
                     PitchSpec::AdaptivePredictive(p) => {
-                        let settings = PredictiveSettings {
-                            a_gain: p.a_gain,
-                            c1: p.c1,
-                            lambda_d: p.lambda_d,
-                            adapt: p.adapt,
-                        };
+                        let settings =
+                            PredictiveSettings { a_gain: p.a_gain, c1: p.c1, lambda_d: p.lambda_d, adapt: p.adapt };
                         let ctrl = AdaptivePredictive::new(settings, &model.predictor).map_err(|e| {
                             let field = match e {
                                 crate::control::adaptive_predictive::PredictiveError::AGain(_) => "a_gain",
@@ -200,13 +190,7 @@ impl Scenario {
                 };
                 let (depth, estimates) = match &spec.depth {
                     DepthSpec::DorsalOnly(d) => (
-                        DepthLaw::DorsalOnly(Self::dorsal_only(
-                            path,
-                            "controller.depth",
-                            d,
-                            nominal_model,
-                            &analysis,
-                        )?),
+                        DepthLaw::DorsalOnly(Self::dorsal_only(path, "controller.depth", d, nominal_model, &analysis)?),
                         [0.0; 5],
                     ),
                     DepthSpec::AdaptiveSliding(d) => {
@@ -230,13 +214,8 @@ impl Scenario {
                             };
                             ConfigError::invalid(path, format!("controller.depth.{field}"), e.to_string())
                         })?;
-                        let e = [
-                            d.initial_eta[0],
-                            d.initial_eta[1],
-                            d.initial_eta[2],
-                            d.initial_fd[0],
-                            d.initial_fd[1],
-                        ];
+                        let e =
+                            [d.initial_eta[0], d.initial_eta[1], d.initial_eta[2], d.initial_fd[0], d.initial_fd[1]];
                         (DepthLaw::AdaptiveSliding(law), e)
                     }
                 };
@@ -259,9 +238,9 @@ impl Scenario {
             dt: positive(path, "simulation.sample_s", s.sample_s)?,
         };
         let integrator = match s.integrator {
-            IntegratorSpec::Rk4 => Integrator::Rk4 {
-                step: positive(path, "simulation.step_s", s.step_s.unwrap_or(1e-3))?,
-            },
+            IntegratorSpec::Rk4 => {
+                Integrator::Rk4 { step: positive(path, "simulation.step_s", s.step_s.unwrap_or(1e-3))? }
+            }
             IntegratorSpec::Dopri5 => {
                 let d = Tolerances::default();
                 Integrator::Dopri5(Tolerances {
@@ -326,9 +305,7 @@ impl Scenario {
             k2: spec.k2,
             switching,
             camber_limit: spec.camber_limit_m,
-            min_b_star_fraction: spec
-                .min_b_star_fraction
-                .unwrap_or(DorsalOnlyGains::default().min_b_star_fraction),
+            min_b_star_fraction: spec.min_b_star_fraction.unwrap_or(DorsalOnlyGains::default().min_b_star_fraction),
         };
         DorsalOnlyController::new(model, analysis, gains).map_err(|e| {
             let field = match &e {
@@ -354,11 +331,7 @@ impl Scenario {
         let a_max = positive(path, "foils.a_max_m", spec.a_max_m)?;
         let st_star = positive(path, "foils.st_star", spec.st_star)?;
         if st_star > st_max {
-            return Err(ConfigError::invalid(
-                path,
-                "foils.st_star",
-                format!("must not exceed st_max = {st_max}"),
-            ));
+            return Err(ConfigError::invalid(path, "foils.st_star", format!("must not exceed st_max = {st_max}")));
         }
         let pair = FoilPair {
             model,
@@ -427,17 +400,9 @@ impl Scenario {
             Ok(stats) => {
                 let mut summary = Summary::from_samples(&samples, target, stats);
                 summary.combined = combined;
-                Ok(RunResult {
-                    samples,
-                    cycles,
-                    stats,
-                    summary,
-                })
+                Ok(RunResult { samples, cycles, stats, summary })
             }
-            Err(error) => Err(RunFailure {
-                error,
-                partial: samples,
-            }),
+            Err(error) => Err(RunFailure { error, partial: samples }),
         }
     }
 }

@@ -19,18 +19,8 @@ use nalgebra::SVector;
 
 /// Loop state dimension.
 pub const COMBINED_STATES: usize = 10;
-const NAMES: [&str; COMBINED_STATES] = [
-    "z",
-    "w",
-    "q",
-    "theta",
-    "int_xi1",
-    "eta_w",
-    "eta_q",
-    "eta_theta",
-    "fd1_hat",
-    "fd2_hat",
-];
+const NAMES: [&str; COMBINED_STATES] =
+    ["z", "w", "q", "theta", "int_xi1", "eta_w", "eta_q", "eta_theta", "fd1_hat", "fd2_hat"];
 
 /// The dorsal-fin depth law.
 #[derive(Clone, Debug)]
@@ -176,14 +166,7 @@ impl CombinedLoop {
             DepthLaw::AdaptiveSliding(law) => {
                 let est = [x[5], x[6], x[7], x[8], x[9]];
                 let out = law.law(t, &p, &est, &r, foil);
-                Evaluation {
-                    delta: out.delta,
-                    s: out.s,
-                    z_a: p[0],
-                    xi1_rate: 0.0,
-                    rates: out.estimate_rates,
-                    foil,
-                }
+                Evaluation { delta: out.delta, s: out.s, z_a: p[0], xi1_rate: 0.0, rates: out.estimate_rates, foil }
             }
             DepthLaw::DorsalOnly(law) => {
                 let out = law.camber(&p, x[4], &r)?;
@@ -203,11 +186,7 @@ impl CombinedLoop {
         let d = self.waves.map(|w| w.at(t, z)).unwrap_or_default();
         self.plant.camber_forcing(
             delta,
-            Forcing {
-                heave: d.heave + foil.0,
-                pitch: d.pitch + foil.1,
-                zdot_fluid: d.zdot_fluid,
-            },
+            Forcing { heave: d.heave + foil.0, pitch: d.pitch + foil.1, zdot_fluid: d.zdot_fluid },
         )
     }
 
@@ -239,9 +218,7 @@ impl CombinedLoop {
     /// The loop state at `initial` plant state with the initial estimates.
     pub fn initial_state(&self, initial: [f64; 4]) -> SVector<f64, COMBINED_STATES> {
         let e = self.initial_estimates;
-        SVector::from([
-            initial[0], initial[1], initial[2], initial[3], 0.0, e[0], e[1], e[2], e[3], e[4],
-        ])
+        SVector::from([initial[0], initial[1], initial[2], initial[3], 0.0, e[0], e[1], e[2], e[3], e[4]])
     }
 
     /// Runs the loop; returns samples, per-cycle logs, the clip count and the outcome.
@@ -260,11 +237,7 @@ impl CombinedLoop {
             samples.push(sys.sample(t, x)?);
             Ok(())
         });
-        let rho_max = sys
-            .log
-            .iter()
-            .flat_map(|c| c.estimate)
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let rho_max = sys.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
         CombinedRun {
             samples,
             cycles: sys.log,
@@ -297,18 +270,7 @@ impl OdeSystem<COMBINED_STATES> for CombinedLoop {
         let p = Self::plant_state(x);
         let d = self.plant.rhs(p, self.forcing(t, p[0], ev.delta, ev.foil));
         let r = ev.rates;
-        Ok(SVector::from([
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            ev.xi1_rate,
-            r[0],
-            r[1],
-            r[2],
-            r[3],
-            r[4],
-        ]))
+        Ok(SVector::from([d[0], d[1], d[2], d[3], ev.xi1_rate, r[0], r[1], r[2], r[3], r[4]]))
     }
 }
 
@@ -318,12 +280,8 @@ impl Monitored<COMBINED_STATES> for CombinedLoop {
     }
     fn out_of_range(&self, x: &SVector<f64, COMBINED_STATES>) -> Option<String> {
         let limit = self.plant.theta_max;
-        (x[3].abs() >= limit).then(|| {
-            format!(
-                "|theta| = {:.4} rad reached the model limit theta_m = {limit} rad",
-                x[3].abs()
-            )
-        })
+        (x[3].abs() >= limit)
+            .then(|| format!("|theta| = {:.4} rad reached the model limit theta_m = {limit} rad", x[3].abs()))
     }
     fn next_event(&self) -> Option<f64> {
         match self.pitch {

@@ -117,16 +117,10 @@ impl DorsalLoop {
     ) -> (Vec<Sample>, Result<StepStats, SimError>) {
         let mut samples = Vec::with_capacity(sampling.count());
         let mut sys = self.clone();
-        let outcome = integrate(
-            &mut sys,
-            stepper,
-            Self::initial_state(initial),
-            sampling,
-            |sys, t, x| {
-                samples.push(sys.sample(t, x)?);
-                Ok(())
-            },
-        );
+        let outcome = integrate(&mut sys, stepper, Self::initial_state(initial), sampling, |sys, t, x| {
+            samples.push(sys.sample(t, x)?);
+            Ok(())
+        });
         (samples, outcome)
     }
 }
@@ -149,11 +143,7 @@ impl Monitored<LOOP_STATES> for DorsalLoop {
     }
     fn out_of_range(&self, x: &SVector<f64, LOOP_STATES>) -> Option<String> {
         let limit = self.plant.theta_max;
-        (x[3].abs() >= limit).then(|| {
-            format!(
-                "|theta| = {:.4} rad reached the model limit theta_m = {limit} rad",
-                x[3].abs()
-            )
-        })
+        (x[3].abs() >= limit)
+            .then(|| format!("|theta| = {:.4} rad reached the model limit theta_m = {limit} rad", x[3].abs()))
     }
 }

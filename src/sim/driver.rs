@@ -53,11 +53,7 @@ impl SimError {
 
 /// Formats a state with its names, e.g. `[z=1.0, w=0.2]`.
 pub fn format_state<const N: usize>(names: &[&str; N], x: &SVector<f64, N>) -> String {
-    let parts: Vec<String> = names
-        .iter()
-        .zip(x.iter())
-        .map(|(n, v)| format!("{n}={v:.6e}"))
-        .collect();
+    let parts: Vec<String> = names.iter().zip(x.iter()).map(|(n, v)| format!("{n}={v:.6e}")).collect();
     format!("[{}]", parts.join(", "))
 }
 
@@ -138,11 +134,9 @@ where
         let t_max = sys.next_event().map_or(sampling.t_end, |te| te.min(sampling.t_end));
         let mut step = stepper.step(sys, t, &x, &f, t_max).map_err(|e| match e {
             StepError::Fault { t: tf, fault: fl } => fault(tf, &x, fl),
-            StepError::StepSizeTooSmall { t, h } => SimError::StepSizeTooSmall {
-                t,
-                h,
-                state: format_state(&names, &x),
-            },
+            StepError::StepSizeTooSmall { t, h } => {
+                SimError::StepSizeTooSmall { t, h, state: format_state(&names, &x) }
+            }
         })?;
         let bad = if step.x.iter().all(|v| v.is_finite()) {
             sys.out_of_range(&step.x)
@@ -150,11 +144,7 @@ where
             Some("state is not finite".to_string())
         };
         if let Some(reason) = bad {
-            return Err(SimError::Diverged {
-                t: step.t,
-                state: format_state(&names, &step.x),
-                reason,
-            });
+            return Err(SimError::Diverged { t: step.t, state: format_state(&names, &step.x), reason });
         }
         // Samples strictly inside the step come before any event at its end; a sample at the
         // end itself sees the state after the event.

@@ -104,10 +104,7 @@ pub struct Rk4 {
 impl Rk4 {
     /// A stepper with step `h` (s) > 0.
     pub fn new(h: f64) -> Self {
-        Self {
-            h,
-            stats: StepStats::default(),
-        }
+        Self { h, stats: StepStats::default() }
     }
 }
 
@@ -155,12 +152,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self {
-            rtol: 1e-8,
-            atol: 1e-10,
-            h_max: 0.1,
-            h_min: 1e-12,
-        }
+        Self { rtol: 1e-8, atol: 1e-10, h_max: 0.1, h_min: 1e-12 }
     }
 }
 
@@ -175,11 +167,7 @@ pub struct DormandPrince {
 impl DormandPrince {
     /// An adaptive stepper.
     pub fn new(tol: Tolerances) -> Self {
-        Self {
-            tol,
-            h: None,
-            stats: StepStats::default(),
-        }
+        Self { tol, h: None, stats: StepStats::default() }
     }
 }
 
@@ -239,11 +227,7 @@ impl DormandPrince {
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let f1 = eval(sys, t + h0, &(x + f * h0), &mut self.stats)?;
         let d2 = self.error_norm(x, x, &(f1 - f)) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / d1.max(d2)).powf(0.2)
-        };
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         Ok((100.0 * h0).min(h1).min(self.tol.h_max))
     }
 }
@@ -272,28 +256,14 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             let k2 = eval(sys, t + C2 * hh, &(x + k1 * (A21 * hh)), st)?;
             let k3 = eval(sys, t + C3 * hh, &(x + (k1 * A31 + k2 * A32) * hh), st)?;
             let k4 = eval(sys, t + C4 * hh, &(x + (k1 * A41 + k2 * A42 + k3 * A43) * hh), st)?;
-            let k5 = eval(
-                sys,
-                t + C5 * hh,
-                &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * hh),
-                st,
-            )?;
-            let k6 = eval(
-                sys,
-                t1,
-                &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * hh),
-                st,
-            )?;
+            let k5 = eval(sys, t + C5 * hh, &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * hh), st)?;
+            let k6 = eval(sys, t1, &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * hh), st)?;
             let x1 = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * hh;
             let k7 = eval(sys, t1, &x1, st)?;
             let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * hh;
             let en = self.error_norm(x, &x1, &err);
             let st = &mut self.stats;
-            let factor = if en == 0.0 {
-                5.0
-            } else {
-                (0.9 * en.powf(-0.2)).clamp(0.2, 5.0)
-            };
+            let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
             if en <= 1.0 && en.is_finite() {
                 st.accepted += 1;
                 // Keep the controller's step, not one shortened to hit t_max.
@@ -370,11 +340,7 @@ mod tests {
 
     #[test]
     fn dopri_meets_its_tolerance_and_lands_on_t_end() {
-        let mut dp = DormandPrince::new(Tolerances {
-            rtol: 1e-10,
-            atol: 1e-12,
-            ..Default::default()
-        });
+        let mut dp = DormandPrince::new(Tolerances { rtol: 1e-10, atol: 1e-12, ..Default::default() });
         let x = run(&mut dp, 10.0);
         assert!((x - Vector2::new(10f64.cos(), -10f64.sin())).norm() < 1e-8);
         let stats = <DormandPrince as Stepper<2>>::stats(&dp);
@@ -387,11 +353,7 @@ mod tests {
         let f0 = Oscillator.rhs(0.0, &x0).unwrap();
         let h: f64 = 0.1;
         let x1 = Vector2::new(h.cos(), -h.sin());
-        let s = Step {
-            t: h,
-            x: x1,
-            f: Oscillator.rhs(h, &x1).unwrap(),
-        };
+        let s = Step { t: h, x: x1, f: Oscillator.rhs(h, &x1).unwrap() };
         let mid = hermite(0.0, &x0, &f0, &s, 0.05);
         assert!((mid - Vector2::new(0.05f64.cos(), -0.05f64.sin())).norm() < 1e-6);
     }

@@ -11,11 +11,8 @@
 use crate::math::dual::Scalar;
 
 /// Gauss-Legendre nodes and weights on [-1, 1], 3 points.
-const GAUSS3: [(f64, f64); 3] = [
-    (-0.774_596_669_241_483_4, 5.0 / 9.0),
-    (0.0, 8.0 / 9.0),
-    (0.774_596_669_241_483_4, 5.0 / 9.0),
-];
+const GAUSS3: [(f64, f64); 3] =
+    [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
 /// A breadth profile `b(x)` (m) along the body axis `x` (m) (positive towards the nose).
 #[derive(Clone, Debug, PartialEq)]

@@ -92,10 +92,7 @@ impl VehicleModel {
         let z_qdot = h.z_qdot.value * qf * l.powi(4);
         let m_wdot = h.m_wdot.value * qf * l.powi(4);
         let m_qdot = h.m_qdot.value * qf * l.powi(5);
-        let mm = [
-            [mass - z_wdot, -(z_qdot + mass * x_g)],
-            [-(m_wdot + mass * x_g), iy - m_qdot],
-        ];
+        let mm = [[mass - z_wdot, -(z_qdot + mass * x_g)], [-(m_wdot + mass * x_g), iy - m_qdot]];
         let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
         let mass_inv = [[mm[1][1] / det, -mm[0][1] / det], [-mm[1][0] / det, mm[0][0] / det]];
         let camber_ref = p.camber.camber_ref.value;
@@ -143,26 +140,20 @@ impl VehicleModel {
         let zg = self.z_gb;
         let heave =
             w * self.z_w + q * self.z_q_net + q * q * (self.mass * zg) - cf_force * self.half_rho_cd + forcing.heave;
-        let restoring = theta.cos() * self.x_gb + theta.sin() * self.z_gb;
+        let (sin_t, cos_t) = theta.sin_cos();
+        let restoring = cos_t * self.x_gb + sin_t * self.z_gb;
         let pitch = w * self.m_w + q * self.m_q_net - w * q * (self.mass * zg) + cf_moment * self.half_rho_cd
             - restoring * self.weight
             + forcing.pitch;
         let (wdot, qdot) = self.accelerations(heave, pitch);
-        let zdot = -(theta.sin() * self.speed) + w * theta.cos() + forcing.zdot_fluid;
+        let zdot = -(sin_t * self.speed) + w * cos_t + forcing.zdot_fluid;
         [zdot, wdot, qdot, q]
     }
 
     /// The unforced drift `f(x) = A x + g(x)` of Eq. (6).
     pub fn drift<T: Scalar>(&self, x: [T; 4]) -> [T; 4] {
         let zero = T::cst(0.0);
-        self.rhs(
-            x,
-            Forcing {
-                heave: zero,
-                pitch: zero,
-                zdot_fluid: zero,
-            },
-        )
+        self.rhs(x, Forcing { heave: zero, pitch: zero, zdot_fluid: zero })
     }
 
     /// The design matrices of Eq. (6): `A` (linear hydrodynamics and kinematics

@@ -260,18 +260,10 @@ impl VehicleParams {
     pub fn validate(&self, file: &Path) -> Result<(), ConfigError> {
         for (name, p, unit) in self.fields() {
             if !p.value.is_finite() {
-                return Err(ConfigError::invalid(
-                    file,
-                    name,
-                    format!("value {} is not finite", p.value),
-                ));
+                return Err(ConfigError::invalid(file, name, format!("value {} is not finite", p.value)));
             }
             if p.unit != unit {
-                return Err(ConfigError::invalid(
-                    file,
-                    name,
-                    format!("unit must be \"{unit}\", got \"{}\"", p.unit),
-                ));
+                return Err(ConfigError::invalid(file, name, format!("unit must be \"{unit}\", got \"{}\"", p.unit)));
             }
         }
         let positive = [
@@ -293,26 +285,14 @@ impl VehicleParams {
         }
         let tm = self.limits.theta_max.value;
         if tm <= 0.0 || tm >= std::f64::consts::FRAC_PI_2 {
-            return Err(ConfigError::invalid(
-                file,
-                "limits.theta_max",
-                format!("must lie in (0, pi/2), got {tm}"),
-            ));
+            return Err(ConfigError::invalid(file, "limits.theta_max", format!("must lie in (0, pi/2), got {tm}")));
         }
         match (&self.crossflow.breadth, &self.crossflow.stations) {
             (Some(_), Some(_)) => {
-                return Err(ConfigError::invalid(
-                    file,
-                    "crossflow",
-                    "give `breadth` or `stations`, not both",
-                ))
+                return Err(ConfigError::invalid(file, "crossflow", "give `breadth` or `stations`, not both"))
             }
             (None, None) => {
-                return Err(ConfigError::invalid(
-                    file,
-                    "crossflow",
-                    "missing field `breadth` (or `stations`)",
-                ))
+                return Err(ConfigError::invalid(file, "crossflow", "missing field `breadth` (or `stations`)"))
             }
             (Some(b), None) if b.value < 0.0 => {
                 return Err(ConfigError::invalid(file, "crossflow.breadth", "must not be negative"))
@@ -322,11 +302,7 @@ impl VehicleParams {
                     return Err(ConfigError::invalid(file, "crossflow.stations.unit", "must be \"m\""));
                 }
                 if s.x.len() != s.b.len() {
-                    return Err(ConfigError::invalid(
-                        file,
-                        "crossflow.stations",
-                        "`x` and `b` differ in length",
-                    ));
+                    return Err(ConfigError::invalid(file, "crossflow.stations", "`x` and `b` differ in length"));
                 }
                 let pts: Vec<_> = s.x.iter().copied().zip(s.b.iter().copied()).collect();
                 crate::vehicle::BreadthProfile::from_stations(pts)
@@ -407,11 +383,7 @@ impl VehicleParams {
         let mut out = self.clone();
         for (name, &factor) in factors {
             if !factor.is_finite() {
-                return Err(ConfigError::invalid(
-                    file,
-                    format!("{field}.{name}"),
-                    "factor is not finite",
-                ));
+                return Err(ConfigError::invalid(file, format!("{field}.{name}"), "factor is not finite"));
             }
             let slot = out.coefficient_mut(name).ok_or_else(|| {
                 ConfigError::invalid(

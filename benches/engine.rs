@@ -1,0 +1,64 @@
+//! Criterion benchmarks of the hot path: one right-hand-side evaluation, one
+//! controller evaluation, a whole fig3_nominal run (RK4 and Dormand-Prince), and the
+//! bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use diveplane::scenario::{Integrator, Scenario};
+use diveplane::sim::{OdeSystem, Tolerances};
+use diveplane::sweep::{Shard, SweepOptions};
+use diveplane::vehicle::Forcing;
+use nalgebra::SVector;
+use std::path::Path;
+
+fn fig3() -> Scenario {
+    Scenario::load(Path::new("scenarios/paper/fig3_nominal.toml")).expect("fig3 scenario")
+}
+
+fn hot_path(c: &mut Criterion) {
+    let s = fig3();
+    let diveplane::scenario::ClosedLoop::DorsalOnly(l) = &s.closed_loop else { unreachable!() };
+    let x = [0.3, 0.02, -0.004, -0.02];
+    c.bench_function("plant_rhs", |b| {
+        b.iter(|| l.plant.rhs(black_box(x), Forcing { heave: 0.1, pitch: 0.0, zdot_fluid: 0.0 }))
+    });
+    let r = l.command.reference(5.0);
+    c.bench_function("controller_eq56", |b| b.iter(|| l.controller.camber(black_box(&x), 0.01, &r)));
+    let xl = SVector::<f64, 5>::from([0.3, 0.02, -0.004, -0.02, 0.01]);
+    c.bench_function("closed_loop_rhs", |b| b.iter(|| l.rhs(black_box(5.0), black_box(&xl))));
+}
+
+fn whole_runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fig3_nominal");
+    g.sample_size(20);
+    let mut rk4 = fig3();
+    rk4.integrator = Integrator::Rk4 { step: 1e-3 };
+    g.bench_function("rk4_1ms", |b| b.iter(|| rk4.run().expect("runs")));
+    let mut dp = fig3();
+    dp.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() });
+    g.bench_function("dopri5_rtol1e-8", |b| b.iter(|| dp.run().expect("runs")));
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10);
+    g.bench_function("bench_1000", |b| {
+        b.iter(|| {
+            let dir = tempfile::tempdir().expect("tempdir");
+            let opts = SweepOptions {
+                out: dir.path().join("out"),
+                threads: None,
+                shard: Shard { index: 0, count: 1 },
+                resume: false,
+                csv: false,
+                progress: false,
+                stop_after_batches: None,
+            };
+            diveplane::sweep::run(Path::new("sweeps/bench_1000.toml"), &opts).expect("sweep")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, hot_path, whole_runs, sweep);
+criterion_main!(benches);

@@ -1,0 +1,382 @@
+//! Robustness campaigns: Monte-Carlo and grid sweeps over a base scenario, run in
+//! parallel (rayon), streamed to Parquet in bounded batches, resumable after an
+//! interruption, and shardable across machines (`--shard K/N`, merged by
+//! [`merge`]). Run `id`'s result depends only on the sweep file and `id`.
+
+pub mod plan;
+pub mod stats;
+pub mod store;
+
+use crate::config::resolve_beside;
+use crate::scenario::Scenario;
+use crate::vehicle::VehicleParams;
+use plan::Plan;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use stats::SweepSummary;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use store::{Layout, Row, Status};
+
+/// Metric columns, as [`crate::scenario::Summary::sweep_metrics`] names them.
+pub fn metric_names() -> Vec<String> {
+    let dummy = crate::scenario::Summary::from_samples(&[], 1.0, Default::default());
+    dummy.sweep_metrics().iter().map(|(k, _)| k.to_string()).collect()
+}
+
+/// `K/N`: run the ids with `id % N == K`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, 0-based.
+    pub index: u64,
+    /// N >= 1.
+    pub count: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("--shard must be K/N with 0 <= K < N, got {s:?}");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (k.trim().parse::<u64>().map_err(|_| bad())?, n.trim().parse::<u64>().map_err(|_| bad())?);
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+}
+
+/// What identifies a sweep's output directory: the inputs' text and the shard.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Sweep name.
+    pub name: String,
+    /// The sweep file's text.
+    pub sweep: String,
+    /// The base scenario's text.
+    pub base: String,
+    /// The vehicle file's text.
+    pub vehicle: String,
+    /// Total runs of the whole sweep.
+    pub total: u64,
+    /// Runs per batch.
+    pub batch_size: usize,
+    /// This directory's shard.
+    pub shard: Shard,
+    /// Parameter columns.
+    pub params: Vec<String>,
+    /// Metric columns.
+    pub metrics: Vec<String>,
+}
+
+/// Options of one sweep invocation.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Shard of the sweep.
+    pub shard: Shard,
+    /// Continue an interrupted sweep in `out`.
+    pub resume: bool,
+    /// Also write runs.csv.
+    pub csv: bool,
+    /// Show a progress bar (when stderr is a terminal).
+    pub progress: bool,
+    /// Stop after this many batches (tests of interruption).
+    pub stop_after_batches: Option<usize>,
+}
+
+/// Why a sweep could not run or finish.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// Bad input file.
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    /// Output problem.
+    #[error(transparent)]
+    Store(#[from] store::StoreError),
+    /// Anything else, with its explanation.
+    #[error("{0}")]
+    Other(String),
+    /// Stopped by a signal (or the test knob) after writing every finished batch.
+    #[error("interrupted after {done} of {total} runs; every finished batch is in {dir}; rerun with --resume")]
+    Interrupted {
+        /// Runs on disk.
+        done: usize,
+        /// Runs of this shard.
+        total: usize,
+        /// The directory.
+        dir: String,
+    },
+}
+
+/// Set by SIGINT/SIGTERM; checked between batches.
+pub static STOP: AtomicBool = AtomicBool::new(false);
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
+    SweepError::Other(format!("{}: {e}", path.display()))
+}
+
+/// Everything a worker needs to run one sample.
+struct Runner<'a> {
+    plan: &'a Plan,
+    nominal: &'a VehicleParams,
+    n_metrics: usize,
+}
+
+impl Runner<'_> {
+    fn run(&self, id: u64) -> Row {
+        let params = self.plan.values(id);
+        let fail = |status, message: String| Row {
+            id,
+            params: params.clone(),
+            metrics: vec![None; self.n_metrics],
+            status,
+            message,
+        };
+        let file = match self.plan.scenario_file(&params, self.nominal) {
+            Ok(f) => f,
+            Err(m) => return fail(Status::Error, m),
+        };
+        let scenario = match Scenario::from_parts(&self.plan.base_path, file, self.nominal.clone()) {
+            Ok(s) => s,
+            Err(e) => return fail(Status::Error, e.to_string()),
+        };
+        match scenario.run() {
+            Ok(r) => Row {
+                id,
+                metrics: r.summary.sweep_metrics().iter().map(|(_, v)| *v).collect(),
+                params,
+                status: Status::Ok,
+                message: String::new(),
+            },
+            Err(f) => {
+                let status = if f.error.is_divergence() { Status::Diverged } else { Status::Error };
+                fail(status, f.error.to_string())
+            }
+        }
+    }
+}
+
+fn part_path(out: &Path, batch: usize) -> PathBuf {
+    out.join("parts").join(format!("batch-{batch:06}.parquet"))
+}
+
+fn manifest_for(plan: &Plan, shard: Shard) -> Result<Manifest, SweepError> {
+    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| io_err(p, e));
+    let vehicle_path = resolve_beside(&plan.base_path, &plan.base.vehicle);
+    Ok(Manifest {
+        name: plan.file.name.clone(),
+        sweep: read(&plan.path)?,
+        base: read(&plan.base_path)?,
+        vehicle: read(&vehicle_path)?,
+        total: plan.total(),
+        batch_size: plan.batch_size(),
+        shard,
+        params: plan.parameter_names(),
+        metrics: metric_names(),
+    })
+}
+
+/// The layout of a manifest's tables.
+pub fn layout_of(m: &Manifest) -> Layout {
+    Layout { params: m.params.clone(), metrics: m.metrics.clone() }
+}
+
+/// Runs (or resumes) a sweep into `opts.out`; returns the summary.
+pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
+    let plan = Plan::load(sweep_path)?;
+    let vehicle_path = resolve_beside(&plan.base_path, &plan.base.vehicle);
+    let nominal = VehicleParams::load(&vehicle_path)?;
+    // Build the base once so that a broken base scenario fails before any run.
+    Scenario::from_parts(&plan.base_path, plan.base.clone(), nominal.clone())?;
+    let manifest = manifest_for(&plan, opts.shard)?;
+    let out = &opts.out;
+    let manifest_path = out.join("sweep.json");
+    if opts.resume {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
+            io_err(&manifest_path, format!("{e}; --resume needs a directory from an earlier run of this sweep"))
+        })?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&manifest_path, e))?;
+        if old != manifest {
+            return Err(SweepError::Other(format!(
+                "{}: --resume on a directory from a different sweep (the sweep file, base scenario, vehicle or shard differ); nothing was changed",
+                out.display()
+            )));
+        }
+    } else {
+        if manifest_path.exists() || out.join("runs.parquet").exists() || out.join("parts").exists() {
+            return Err(SweepError::Other(format!(
+                "{}: already holds sweep output; use --resume to continue it, or another --out (nothing was overwritten)",
+                out.display()
+            )));
+        }
+        let json = serde_json::to_vec_pretty(&manifest).map_err(|e| io_err(&manifest_path, e))?;
+        crate::output::write_atomic(&manifest_path, &json).map_err(|e| io_err(&manifest_path, e))?;
+    }
+    let layout = layout_of(&manifest);
+    let ids: Vec<u64> = (0..plan.total()).filter(|id| id % opts.shard.count == opts.shard.index).collect();
+    let batches: Vec<&[u64]> = ids.chunks(plan.batch_size()).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| SweepError::Other(format!("thread pool: {e}")))?;
+    let runner = Runner { plan: &plan, nominal: &nominal, n_metrics: layout.metrics.len() };
+    let failed = AtomicUsize::new(0);
+    let bar = progress_bar(opts.progress, ids.len() as u64);
+    let mut written = 0;
+    let mut done = 0;
+    for (b, batch) in batches.iter().enumerate() {
+        let path = part_path(out, b);
+        if path.exists() {
+            done += batch.len();
+            bar.inc(batch.len() as u64);
+            continue;
+        }
+        if STOP.load(Ordering::SeqCst) || opts.stop_after_batches.is_some_and(|n| written >= n) {
+            bar.abandon();
+            return Err(SweepError::Interrupted { done, total: ids.len(), dir: out.display().to_string() });
+        }
+        let rows: Vec<Row> = pool.install(|| {
+            batch
+                .par_iter()
+                .map(|&id| {
+                    let row = runner.run(id);
+                    if row.status != Status::Ok {
+                        failed.fetch_add(1, Ordering::Relaxed);
+                    }
+                    bar.inc(1);
+                    bar.set_message(format!("failed {}", failed.load(Ordering::Relaxed)));
+                    row
+                })
+                .collect()
+        });
+        store::write_table(&path, &layout, &rows)?;
+        written += 1;
+        done += batch.len();
+    }
+    bar.finish_and_clear();
+    finish(out, &manifest, &layout, batches.len(), opts.csv)
+}
+
+fn progress_bar(enabled: bool, len: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !(enabled && std::io::stderr().is_terminal()) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {msg}, {per_sec}, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Streams the parts into `runs.parquet` (one row group per part), optionally `runs.csv`,
+/// then writes `summary.json` and the figures.
+fn finish(
+    out: &Path,
+    manifest: &Manifest,
+    layout: &Layout,
+    parts: usize,
+    csv: bool,
+) -> Result<SweepSummary, SweepError> {
+    let runs_path = out.join("runs.parquet");
+    let mut writer = store::TableWriter::create(&runs_path, layout)?;
+    let mut csv_writer = if csv {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(layout.columns()).map_err(|e| io_err(out, e))?;
+        Some(w)
+    } else {
+        None
+    };
+    let mut all = Vec::new();
+    for b in 0..parts {
+        let rows = store::read_table(&part_path(out, b), layout)?;
+        writer.write(&rows)?;
+        if let Some(w) = csv_writer.as_mut() {
+            store::write_csv_rows(w, &rows).map_err(|e| io_err(out, e))?;
+        }
+        all.extend(rows);
+    }
+    writer.finish()?;
+    if let Some(w) = csv_writer {
+        let bytes = w.into_inner().map_err(|e| io_err(out, e))?;
+        let p = out.join("runs.csv");
+        crate::output::write_atomic(&p, &bytes).map_err(|e| io_err(&p, e))?;
+    }
+    summarize(out, &manifest.name, layout, &all)
+}
+
+fn summarize(out: &Path, name: &str, layout: &Layout, rows: &[Row]) -> Result<SweepSummary, SweepError> {
+    let summary = SweepSummary::new(name, layout, rows);
+    let p = out.join("summary.json");
+    let json = serde_json::to_vec_pretty(&summary).map_err(|e| io_err(&p, e))?;
+    crate::output::write_atomic(&p, &json).map_err(|e| io_err(&p, e))?;
+    summary.write_figures(out, layout, rows).map_err(SweepError::Other)?;
+    Ok(summary)
+}
+
+/// Merges shard directories into `out`: checks that they come from one sweep and that
+/// every sample id appears exactly once, then writes `runs.parquet` and `summary.json`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
+    if dirs.is_empty() {
+        return Err(SweepError::Other("sweep-merge needs at least one directory".into()));
+    }
+    if out.join("runs.parquet").exists() {
+        return Err(SweepError::Other(format!(
+            "{}: already holds runs.parquet (nothing was overwritten)",
+            out.display()
+        )));
+    }
+    let mut first: Option<Manifest> = None;
+    let mut rows = Vec::new();
+    for d in dirs {
+        let mp = d.join("sweep.json");
+        let text = std::fs::read_to_string(&mp).map_err(|e| io_err(&mp, e))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&mp, e))?;
+        if let Some(f) = &first {
+            let same = Manifest { shard: f.shard, ..m.clone() } == *f;
+            if !same {
+                return Err(SweepError::Other(format!(
+                    "{}: comes from a different sweep than {}",
+                    d.display(),
+                    dirs[0].display()
+                )));
+            }
+        }
+        let layout = layout_of(&m);
+        rows.extend(store::read_table(&d.join("runs.parquet"), &layout)?);
+        first.get_or_insert(m);
+    }
+    let m = first.expect("at least one directory");
+    rows.sort_by_key(|r| r.id);
+    let mut seen = vec![false; m.total as usize];
+    for r in &rows {
+        let slot = seen
+            .get_mut(r.id as usize)
+            .ok_or_else(|| SweepError::Other(format!("sample id {} is outside 0..{}", r.id, m.total)))?;
+        if *slot {
+            return Err(SweepError::Other(format!("sample id {} appears more than once", r.id)));
+        }
+        *slot = true;
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        let count = seen.iter().filter(|s| !**s).count();
+        return Err(SweepError::Other(format!("{count} sample id(s) missing, the first is {missing}")));
+    }
+    let layout = layout_of(&m);
+    std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let mut writer = store::TableWriter::create(&out.join("runs.parquet"), &layout)?;
+    for chunk in rows.chunks(m.batch_size.max(1)) {
+        writer.write(chunk)?;
+    }
+    writer.finish()?;
+    let merged = Manifest { shard: Shard { index: 0, count: 1 }, ..m };
+    let mp = out.join("sweep.json");
+    let json = serde_json::to_vec_pretty(&merged).map_err(|e| io_err(&mp, e))?;
+    crate::output::write_atomic(&mp, &json).map_err(|e| io_err(&mp, e))?;
+    summarize(out, &merged.name, &layout, &rows)
+}

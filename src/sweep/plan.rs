@@ -1,0 +1,396 @@
+//! The sweep file and what it asks for: a base scenario, distributions for any
+//! number of parameters (uniform or normal, relative or absolute), full-factorial
+//! grids, a sample count and a seed. Sample `m` draws its values from `(seed, m)`
+//! alone (a counter-based generator), so results do not depend on threads or shards.
+
+use crate::config::{load_toml, resolve_beside, ConfigError};
+use crate::scenario::{ControllerSpec, ScenarioFile};
+use crate::vehicle::SCALABLE;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A sweep file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Name of the sweep.
+    pub name: String,
+    /// What it studies.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The base scenario, relative to the sweep file.
+    pub base: PathBuf,
+    /// Monte-Carlo samples (each is run once per grid point).
+    pub samples: u64,
+    /// Seed of the counter-based generator.
+    pub seed: u64,
+    /// Runs per output batch (default 256).
+    #[serde(default)]
+    pub batch_size: Option<usize>,
+    /// Random parameters.
+    #[serde(default, rename = "parameter")]
+    pub parameters: Vec<ParameterSpec>,
+    /// Full-factorial grid parameters.
+    #[serde(default, rename = "grid")]
+    pub grids: Vec<GridSpec>,
+}
+
+/// Uniform or normal.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    /// Uniform on [low, high].
+    Uniform,
+    /// Normal with mean and std.
+    Normal,
+}
+
+/// Relative (a fraction of the base value) or absolute (the value itself).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// The draw x gives value = base * (1 + x).
+    Relative,
+    /// The draw is the value.
+    Absolute,
+}
+
+/// One random parameter.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterSpec {
+    /// Target, e.g. `plant.z_w`, `controller.k1`, `command.lambda_c`, `waves.force_phase_deg`.
+    pub name: String,
+    /// Distribution.
+    pub distribution: Distribution,
+    /// Relative or absolute.
+    pub mode: Mode,
+    /// Uniform lower end.
+    #[serde(default)]
+    pub low: Option<f64>,
+    /// Uniform upper end.
+    #[serde(default)]
+    pub high: Option<f64>,
+    /// Normal mean.
+    #[serde(default)]
+    pub mean: Option<f64>,
+    /// Normal standard deviation.
+    #[serde(default)]
+    pub std: Option<f64>,
+}
+
+/// One grid parameter.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Target, as for [`ParameterSpec::name`].
+    pub name: String,
+    /// Relative or absolute.
+    pub mode: Mode,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// The scenario fields a sweep can set, besides `plant.<coefficient>`.
+pub const SCENARIO_TARGETS: &[&str] = &[
+    "controller.lambda_0",
+    "controller.lambda_1",
+    "controller.lambda_2",
+    "controller.k1",
+    "controller.k2",
+    "controller.epsilon",
+    "command.lambda_c",
+    "command.target_depth_m",
+    "waves.amplitude_scale",
+    "waves.frequency_rad_s",
+    "waves.force_amplitude_n",
+    "waves.force_phase_deg",
+    "waves.moment_amplitude_nm",
+    "waves.moment_phase_deg",
+    "waves.fluid_velocity_amplitude_m_s",
+    "waves.fluid_velocity_phase_deg",
+];
+
+/// A resolved random draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Draw {
+    Uniform { low: f64, high: f64 },
+    Normal { mean: f64, std: f64 },
+}
+
+/// A validated parameter.
+#[derive(Clone, Debug, PartialEq)]
+struct Axis {
+    name: String,
+    mode: Mode,
+    draw: Option<Draw>,
+    grid: Vec<f64>,
+}
+
+/// A validated sweep: what sample `id` runs.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The sweep file path.
+    pub path: PathBuf,
+    /// The parsed sweep file.
+    pub file: SweepFile,
+    /// The base scenario path.
+    pub base_path: PathBuf,
+    /// The parsed base scenario.
+    pub base: ScenarioFile,
+    random: Vec<Axis>,
+    grids: Vec<Axis>,
+}
+
+/// SplitMix64: a counter-based generator; `mix(seed, stream, index)` is a pure function.
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A uniform number in (0, 1) that depends only on (seed, sample, stream).
+pub fn unit(seed: u64, sample: u64, stream: u64) -> f64 {
+    let h = splitmix(splitmix(splitmix(seed) ^ sample) ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    ((h >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+}
+
+fn target_known(name: &str) -> bool {
+    name.strip_prefix("plant.").is_some_and(|c| SCALABLE.contains(&c)) || SCENARIO_TARGETS.contains(&name)
+}
+
+impl Plan {
+    /// Reads and validates a sweep file and its base scenario.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let file: SweepFile = load_toml(path)?;
+        let bad = |field: String, problem: String| ConfigError::invalid(path, field, problem);
+        if file.samples == 0 {
+            return Err(bad("samples".into(), "must be at least 1".into()));
+        }
+        if file.batch_size == Some(0) {
+            return Err(bad("batch_size".into(), "must be at least 1".into()));
+        }
+        let base_path = resolve_beside(path, &file.base);
+        let base: ScenarioFile = load_toml(&base_path)?;
+        let mut random = Vec::new();
+        let mut seen = std::collections::BTreeSet::new();
+        let check_name = |i: usize, kind: &str, name: &str, seen: &mut std::collections::BTreeSet<String>| {
+            let field = format!("{kind}[{i}].name");
+            if !target_known(name) {
+                let plants: Vec<String> = SCALABLE.iter().map(|c| format!("plant.{c}")).collect();
+                return Err(bad(
+                    field,
+                    format!(
+                        "unknown parameter `{name}`; expected one of {}, {}",
+                        plants.join(", "),
+                        SCENARIO_TARGETS.join(", ")
+                    ),
+                ));
+            }
+            if name.starts_with("waves.") && base.waves.is_none() {
+                return Err(bad(field, format!("`{name}` needs a base scenario with [waves]")));
+            }
+            if name.starts_with("controller.") && !matches!(base.controller, ControllerSpec::DorsalOnly(_)) {
+                return Err(bad(field, format!("`{name}` applies to the dorsal-only controller")));
+            }
+            if !seen.insert(name.to_string()) {
+                return Err(bad(field, format!("`{name}` is given twice")));
+            }
+            Ok(())
+        };
+        for (i, p) in file.parameters.iter().enumerate() {
+            check_name(i, "parameter", &p.name, &mut seen)?;
+            let f = |k: &str| format!("parameter[{i}].{k}");
+            let need = |k: &str, v: Option<f64>| {
+                v.filter(|x| x.is_finite())
+                    .ok_or_else(|| bad(f(k), format!("missing or not finite for a {:?} distribution", p.distribution)))
+            };
+            let draw = match p.distribution {
+                Distribution::Uniform => {
+                    let (low, high) = (need("low", p.low)?, need("high", p.high)?);
+                    if low > high {
+                        return Err(bad(f("low"), format!("low end {low} is above the high end {high}")));
+                    }
+                    Draw::Uniform { low, high }
+                }
+                Distribution::Normal => {
+                    let (mean, std) = (need("mean", p.mean)?, need("std", p.std)?);
+                    if std < 0.0 {
+                        return Err(bad(f("std"), format!("standard deviation {std} is negative")));
+                    }
+                    Draw::Normal { mean, std }
+                }
+            };
+            random.push(Axis { name: p.name.clone(), mode: p.mode, draw: Some(draw), grid: Vec::new() });
+        }
+        let mut grids = Vec::new();
+        for (i, g) in file.grids.iter().enumerate() {
+            check_name(i, "grid", &g.name, &mut seen)?;
+            if g.values.is_empty() || g.values.iter().any(|v| !v.is_finite()) {
+                return Err(bad(format!("grid[{i}].values"), "needs at least one finite value".into()));
+            }
+            grids.push(Axis { name: g.name.clone(), mode: g.mode, draw: None, grid: g.values.clone() });
+        }
+        Ok(Self { path: path.to_path_buf(), file, base_path, base, random, grids })
+    }
+
+    /// Number of grid points (1 without grids).
+    pub fn grid_points(&self) -> u64 {
+        self.grids.iter().map(|g| g.grid.len() as u64).product()
+    }
+
+    /// Total runs: samples × grid points.
+    pub fn total(&self) -> u64 {
+        self.file.samples * self.grid_points()
+    }
+
+    /// Runs per batch.
+    pub fn batch_size(&self) -> usize {
+        self.file.batch_size.unwrap_or(256)
+    }
+
+    /// Parameter names in column order: random first, then grids.
+    pub fn parameter_names(&self) -> Vec<String> {
+        self.random.iter().chain(&self.grids).map(|a| a.name.clone()).collect()
+    }
+
+    /// The parameter values of run `id` (Monte-Carlo sample `id / grid_points`).
+    pub fn values(&self, id: u64) -> Vec<f64> {
+        let points = self.grid_points();
+        let (sample, mut g) = (id / points, id % points);
+        let seed = self.file.seed;
+        let mut out = Vec::with_capacity(self.random.len() + self.grids.len());
+        for (p, axis) in self.random.iter().enumerate() {
+            let p = p as u64;
+            out.push(match axis.draw.expect("random axis") {
+                Draw::Uniform { low, high } => low + (high - low) * unit(seed, sample, 2 * p),
+                Draw::Normal { mean, std } => {
+                    let (u1, u2) = (unit(seed, sample, 2 * p), unit(seed, sample, 2 * p + 1));
+                    mean + std * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+                }
+            });
+        }
+        for axis in self.grids.iter().rev() {
+            let n = axis.grid.len() as u64;
+            out.push(axis.grid[(g % n) as usize]);
+            g /= n;
+        }
+        let tail = out.split_off(self.random.len());
+        out.extend(tail.into_iter().rev());
+        out
+    }
+
+    /// The base scenario with run `id`'s values applied.
+    pub fn scenario_file(
+        &self,
+        values: &[f64],
+        nominal: &crate::vehicle::VehicleParams,
+    ) -> Result<ScenarioFile, String> {
+        let mut f = self.base.clone();
+        for (axis, &x) in self.random.iter().chain(&self.grids).zip(values) {
+            apply(&mut f, nominal, &axis.name, axis.mode, x)?;
+        }
+        Ok(f)
+    }
+}
+
+fn set(slot: &mut f64, mode: Mode, x: f64) {
+    *slot = match mode {
+        Mode::Relative => *slot * (1.0 + x),
+        Mode::Absolute => x,
+    };
+}
+
+fn apply(
+    f: &mut ScenarioFile,
+    nominal: &crate::vehicle::VehicleParams,
+    name: &str,
+    mode: Mode,
+    x: f64,
+) -> Result<(), String> {
+    if let Some(coef) = name.strip_prefix("plant.") {
+        let base = f.plant.scale.get(coef).copied().unwrap_or(1.0);
+        let factor = match mode {
+            Mode::Relative => base * (1.0 + x),
+            Mode::Absolute => {
+                let mut v = nominal.clone();
+                let nominal_value = *v.coefficient_mut(coef).ok_or("unknown coefficient")?;
+                if nominal_value == 0.0 {
+                    return Err(format!("`{name}` is 0 in the nominal vehicle; an absolute value cannot be a scale"));
+                }
+                x / nominal_value
+            }
+        };
+        f.plant.scale.insert(coef.to_string(), factor);
+        return Ok(());
+    }
+    if let Some(field) = name.strip_prefix("controller.") {
+        let ControllerSpec::DorsalOnly(c) = &mut f.controller else {
+            return Err("not a dorsal-only controller".into());
+        };
+        match field {
+            "lambda_0" => set(&mut c.lambda_0, mode, x),
+            "lambda_1" => set(&mut c.lambda_1, mode, x),
+            "lambda_2" => set(&mut c.lambda_2, mode, x),
+            "k1" => set(&mut c.k1, mode, x),
+            "k2" => set(&mut c.k2, mode, x),
+            "epsilon" => set(c.epsilon.get_or_insert(0.0), mode, x),
+            _ => return Err(format!("unknown target {name}")),
+        }
+        return Ok(());
+    }
+    if let Some(field) = name.strip_prefix("command.") {
+        let (lambda, target) = match &mut f.command {
+            crate::scenario::CommandSpec::FourthOrder { lambda_c, target_depth_m } => (Some(lambda_c), target_depth_m),
+            crate::scenario::CommandSpec::SecondOrder { target_depth_m, .. } => (None, target_depth_m),
+        };
+        match (field, lambda) {
+            ("lambda_c", Some(l)) => set(l, mode, x),
+            ("target_depth_m", _) => set(target, mode, x),
+            _ => return Err(format!("`{name}` does not apply to this command generator")),
+        }
+        return Ok(());
+    }
+    if let Some(field) = name.strip_prefix("waves.") {
+        let w = f.waves.as_mut().ok_or("the base scenario has no waves")?;
+        match field {
+            "amplitude_scale" => {
+                let k = match mode {
+                    Mode::Relative => 1.0 + x,
+                    Mode::Absolute => x,
+                };
+                w.force_amplitude_n *= k;
+                w.moment_amplitude_nm *= k;
+                w.fluid_velocity_amplitude_m_s *= k;
+            }
+            "frequency_rad_s" => set(&mut w.frequency_rad_s, mode, x),
+            "force_amplitude_n" => set(&mut w.force_amplitude_n, mode, x),
+            "force_phase_deg" => set(&mut w.force_phase_deg, mode, x),
+            "moment_amplitude_nm" => set(&mut w.moment_amplitude_nm, mode, x),
+            "moment_phase_deg" => set(&mut w.moment_phase_deg, mode, x),
+            "fluid_velocity_amplitude_m_s" => set(&mut w.fluid_velocity_amplitude_m_s, mode, x),
+            "fluid_velocity_phase_deg" => set(&mut w.fluid_velocity_phase_deg, mode, x),
+            _ => return Err(format!("unknown target {name}")),
+        }
+        return Ok(());
+    }
+    Err(format!("unknown target {name}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_draws_are_pure_and_spread() {
+        assert_eq!(unit(1, 2, 3).to_bits(), unit(1, 2, 3).to_bits());
+        assert_ne!(unit(1, 2, 3), unit(1, 3, 3));
+        let mean: f64 = (0..10_000).map(|i| unit(9, i, 0)).sum::<f64>() / 10_000.0;
+        assert!((mean - 0.5).abs() < 0.01);
+        assert!((0..1000).all(|i| {
+            let u = unit(4, i, 1);
+            u > 0.0 && u < 1.0
+        }));
+    }
+}

@@ -1,0 +1,255 @@
+//! A sweep's `summary.json` and figures: counts by status, quantiles of every metric,
+//! failure rate per parameter bin, and each main metric against its most
+//! influential parameters (by Spearman rank correlation).
+
+use super::store::{Layout, Row, Status};
+use crate::output::figures::{write_figure, Panel, Series};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Metrics drawn as histograms and scatter plots.
+pub const MAIN_METRICS: [&str; 4] = ["max_depth_error_m", "max_camber_m", "max_pitch_deg", "settling_time_s"];
+/// Bins of the failure-rate table.
+pub const BINS: usize = 10;
+
+/// min, p05, p50, p95, max of one metric over the runs where it is defined.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Quantiles {
+    /// Runs with a value.
+    pub count: usize,
+    /// Minimum.
+    pub min: f64,
+    /// 5th percentile.
+    pub p05: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// One bin of the failure-rate table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Bin {
+    /// Lower edge.
+    pub low: f64,
+    /// Upper edge.
+    pub high: f64,
+    /// Runs in the bin.
+    pub runs: usize,
+    /// Runs that diverged or errored.
+    pub failed: usize,
+    /// failed / runs.
+    pub failure_rate: f64,
+}
+
+/// A parameter's influence on a metric.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Influence {
+    /// Parameter.
+    pub parameter: String,
+    /// Spearman rank correlation over the ok runs.
+    pub spearman: f64,
+}
+
+/// The sweep's `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepSummary {
+    /// Sweep name.
+    pub name: String,
+    /// Runs recorded.
+    pub runs: usize,
+    /// Runs that finished.
+    pub ok: usize,
+    /// Runs that diverged.
+    pub diverged: usize,
+    /// Runs that could not be built or evaluated.
+    pub error: usize,
+    /// Quantiles per metric.
+    pub metrics: BTreeMap<String, Quantiles>,
+    /// Failure rate per parameter bin.
+    pub failure_rate: BTreeMap<String, Vec<Bin>>,
+    /// Per main metric, parameters by decreasing |Spearman|.
+    pub influence: BTreeMap<String, Vec<Influence>>,
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i]
+}
+
+fn ranks(v: &[f64]) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..v.len()).collect();
+    idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+            j += 1;
+        }
+        let avg = (i + j) as f64 / 2.0;
+        for k in i..=j {
+            r[idx[k]] = avg;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Spearman rank correlation (0 for fewer than 3 points or a constant input).
+pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    if x.len() < 3 {
+        return 0.0;
+    }
+    let (rx, ry) = (ranks(x), ranks(y));
+    let n = rx.len() as f64;
+    let (mx, my) = (rx.iter().sum::<f64>() / n, ry.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in rx.iter().zip(&ry) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx).powi(2);
+        syy += (b - my).powi(2);
+    }
+    if sxx == 0.0 || syy == 0.0 {
+        0.0
+    } else {
+        sxy / (sxx * syy).sqrt()
+    }
+}
+
+impl SweepSummary {
+    /// Statistics of `rows` (in any order).
+    pub fn new(name: &str, layout: &Layout, rows: &[Row]) -> Self {
+        let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+        let mut metrics = BTreeMap::new();
+        for (m, key) in layout.metrics.iter().enumerate() {
+            let mut v: Vec<f64> = rows.iter().filter_map(|r| r.metrics[m]).filter(|x| x.is_finite()).collect();
+            if v.is_empty() {
+                continue;
+            }
+            v.sort_by(f64::total_cmp);
+            metrics.insert(
+                key.clone(),
+                Quantiles {
+                    count: v.len(),
+                    min: v[0],
+                    p05: quantile(&v, 0.05),
+                    p50: quantile(&v, 0.5),
+                    p95: quantile(&v, 0.95),
+                    max: v[v.len() - 1],
+                },
+            );
+        }
+        let mut failure_rate = BTreeMap::new();
+        for (p, name) in layout.params.iter().enumerate() {
+            let (lo, hi) = rows
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r.params[p]), hi.max(r.params[p])));
+            let width = if hi > lo { (hi - lo) / BINS as f64 } else { 1.0 };
+            let mut bins: Vec<Bin> = (0..BINS)
+                .map(|b| Bin {
+                    low: lo + b as f64 * width,
+                    high: lo + (b + 1) as f64 * width,
+                    runs: 0,
+                    failed: 0,
+                    failure_rate: 0.0,
+                })
+                .collect();
+            for r in rows {
+                let b = (((r.params[p] - lo) / width) as usize).min(BINS - 1);
+                bins[b].runs += 1;
+                bins[b].failed += usize::from(r.status != Status::Ok);
+            }
+            for b in &mut bins {
+                b.failure_rate = if b.runs > 0 { b.failed as f64 / b.runs as f64 } else { 0.0 };
+            }
+            failure_rate.insert(name.clone(), bins);
+        }
+        let mut influence = BTreeMap::new();
+        for key in MAIN_METRICS {
+            let Some(m) = layout.metrics.iter().position(|k| k == key) else {
+                continue;
+            };
+            let ok: Vec<&Row> = rows.iter().filter(|r| r.metrics[m].is_some_and(f64::is_finite)).collect();
+            let y: Vec<f64> = ok.iter().map(|r| r.metrics[m].unwrap_or(0.0)).collect();
+            let mut list: Vec<Influence> = layout
+                .params
+                .iter()
+                .enumerate()
+                .map(|(p, name)| {
+                    let x: Vec<f64> = ok.iter().map(|r| r.params[p]).collect();
+                    Influence { parameter: name.clone(), spearman: spearman(&x, &y) }
+                })
+                .collect();
+            list.sort_by(|a, b| b.spearman.abs().total_cmp(&a.spearman.abs()).then(a.parameter.cmp(&b.parameter)));
+            influence.insert(key.to_string(), list);
+        }
+        Self {
+            name: name.to_string(),
+            runs: rows.len(),
+            ok: count(Status::Ok),
+            diverged: count(Status::Diverged),
+            error: count(Status::Error),
+            metrics,
+            failure_rate,
+            influence,
+        }
+    }
+
+    /// Writes `histograms.png/svg` and `influence.png/svg` into `dir`.
+    pub fn write_figures(&self, dir: &Path, layout: &Layout, rows: &[Row]) -> Result<(), String> {
+        let mut hist = Vec::new();
+        let mut scatter = Vec::new();
+        for key in MAIN_METRICS {
+            let Some(m) = layout.metrics.iter().position(|k| k == key) else {
+                continue;
+            };
+            let v: Vec<f64> = rows.iter().filter_map(|r| r.metrics[m]).filter(|x| x.is_finite()).collect();
+            if v.is_empty() {
+                continue;
+            }
+            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let nb = 40;
+            let w = if hi > lo { (hi - lo) / nb as f64 } else { 1.0 };
+            let mut counts = vec![0usize; nb];
+            for x in &v {
+                counts[(((x - lo) / w) as usize).min(nb - 1)] += 1;
+            }
+            let mut outline = vec![(lo, 0.0)];
+            for (b, &c) in counts.iter().enumerate() {
+                outline.push((lo + b as f64 * w, c as f64));
+                outline.push((lo + (b + 1) as f64 * w, c as f64));
+            }
+            outline.push((lo + nb as f64 * w, 0.0));
+            hist.push(Panel {
+                title: format!("{key} ({} runs)", v.len()),
+                x_label: key.to_string(),
+                y_label: "runs".into(),
+                series: vec![Series { label: "count".into(), points: outline, markers: false }],
+            });
+            for inf in self.influence.get(key).into_iter().flatten().take(2) {
+                let p = layout.params.iter().position(|n| *n == inf.parameter).unwrap_or(0);
+                let pts: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.metrics[m].map(|y| (r.params[p], y))).collect();
+                scatter.push(Panel {
+                    title: format!("{key} vs {} (Spearman {:+.2})", inf.parameter, inf.spearman),
+                    x_label: inf.parameter.clone(),
+                    y_label: key.to_string(),
+                    series: vec![Series { label: "run".into(), points: pts, markers: true }],
+                });
+            }
+        }
+        write_figure(dir, "histograms", &format!("{}: metric distributions", self.name), &hist)?;
+        if !scatter.is_empty() {
+            write_figure(
+                dir,
+                "influence",
+                &format!("{}: metrics against their most influential parameters", self.name),
+                &scatter,
+            )?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,230 @@
+//! Sweeps: bit-identical results across thread counts and shards, resume after an
+//! interruption, merge that rejects missing or duplicated ids, and bad sweep files.
+
+mod common;
+
+use diveplane::sweep::store::read_table;
+use diveplane::sweep::{layout_of, Manifest, Shard, SweepOptions};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A small sweep (6 samples x 2 grid points, batches of 4) over the sweep base.
+fn small_sweep(dir: &Path) -> PathBuf {
+    let base = common::root().join("sweeps/base_fig3_waves.toml");
+    let text = format!(
+        r#"name = "small"
+base = {base:?}
+samples = 6
+seed = 7
+batch_size = 4
+
+[[parameter]]
+name = "plant.m_w"
+distribution = "uniform"
+mode = "relative"
+low = -0.25
+high = 0.25
+
+[[parameter]]
+name = "waves.moment_phase_deg"
+distribution = "normal"
+mode = "absolute"
+mean = 70.0
+std = 30.0
+
+[[grid]]
+name = "waves.amplitude_scale"
+mode = "absolute"
+values = [0.0, 1.0]
+"#,
+        base = base.to_str().unwrap()
+    );
+    let p = dir.join("small.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn opts(out: PathBuf, threads: usize, shard: Shard) -> SweepOptions {
+    SweepOptions {
+        out,
+        threads: Some(threads),
+        shard,
+        resume: false,
+        csv: true,
+        progress: false,
+        stop_after_batches: None,
+    }
+}
+
+fn manifest(dir: &Path) -> Manifest {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn results_are_bit_identical_across_threads_and_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = small_sweep(dir.path());
+    let whole = Shard { index: 0, count: 1 };
+    let one = dir.path().join("t1");
+    let two = dir.path().join("t2");
+    diveplane::sweep::run(&sweep, &opts(one.clone(), 1, whole)).unwrap();
+    diveplane::sweep::run(&sweep, &opts(two.clone(), 2, whole)).unwrap();
+    assert_eq!(std::fs::read(one.join("runs.parquet")).unwrap(), std::fs::read(two.join("runs.parquet")).unwrap());
+    assert_eq!(std::fs::read(one.join("runs.csv")).unwrap(), std::fs::read(two.join("runs.csv")).unwrap());
+    let shards: Vec<PathBuf> = (0..3).map(|k| dir.path().join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        diveplane::sweep::run(&sweep, &opts(s.clone(), 2, Shard { index: k as u64, count: 3 })).unwrap();
+    }
+    let merged = dir.path().join("merged");
+    diveplane::sweep::merge(&shards, &merged).unwrap();
+    let layout = layout_of(&manifest(&one));
+    let a = read_table(&one.join("runs.parquet"), &layout).unwrap();
+    let b = read_table(&merged.join("runs.parquet"), &layout).unwrap();
+    assert_eq!(a.len(), 12);
+    let bits = |rows: &[diveplane::sweep::store::Row]| -> Vec<(u64, Vec<u64>, Vec<Option<u64>>)> {
+        rows.iter()
+            .map(|r| {
+                (
+                    r.id,
+                    r.params.iter().map(|v| v.to_bits()).collect(),
+                    r.metrics.iter().map(|m| m.map(f64::to_bits)).collect(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+    assert!(a.iter().all(|r| r.status == diveplane::sweep::store::Status::Ok));
+    // Runs 2m and 2m + 1 share sample m's draws; the grid point differs.
+    assert_eq!(a[0].params[0], a[1].params[0]);
+    assert_eq!((a[0].params[2], a[1].params[2]), (0.0, 1.0));
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(one.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"], 12);
+    for key in ["min", "p05", "p50", "p95", "max"] {
+        assert!(summary["metrics"]["max_depth_error_m"][key].is_number());
+    }
+    assert_eq!(summary["failure_rate"]["plant.m_w"].as_array().unwrap().len(), 10);
+    assert!(one.join("histograms.png").exists() && one.join("influence.png").exists());
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_to_the_same_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = small_sweep(dir.path());
+    let whole = Shard { index: 0, count: 1 };
+    let reference = dir.path().join("ref");
+    diveplane::sweep::run(&sweep, &opts(reference.clone(), 2, whole)).unwrap();
+    let out = dir.path().join("cut");
+    let mut o = opts(out.clone(), 2, whole);
+    o.stop_after_batches = Some(1);
+    let err = diveplane::sweep::run(&sweep, &o).unwrap_err();
+    assert!(err.to_string().contains("--resume"), "{err}");
+    let parts: Vec<_> = std::fs::read_dir(out.join("parts")).unwrap().collect();
+    assert_eq!(parts.len(), 1, "the finished batch is on disk");
+    let layout = layout_of(&manifest(&out));
+    let first = read_table(&out.join("parts/batch-000000.parquet"), &layout).unwrap();
+    assert_eq!(first.iter().map(|r| r.id).collect::<Vec<_>>(), vec![0, 1, 2, 3], "a valid file with the first batch");
+    // Without --resume the directory is refused; with it only the missing ids run.
+    assert!(diveplane::sweep::run(&sweep, &opts(out.clone(), 2, whole)).unwrap_err().to_string().contains("--resume"));
+    let mut r = opts(out.clone(), 1, whole);
+    r.resume = true;
+    diveplane::sweep::run(&sweep, &r).unwrap();
+    assert_eq!(
+        std::fs::read(reference.join("runs.parquet")).unwrap(),
+        std::fs::read(out.join("runs.parquet")).unwrap()
+    );
+    // --resume with a different sweep is refused and changes nothing.
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, std::fs::read_to_string(&sweep).unwrap().replace("seed = 7", "seed = 8")).unwrap();
+    let before = std::fs::read(out.join("runs.parquet")).unwrap();
+    let mut r = opts(out.clone(), 1, whole);
+    r.resume = true;
+    let err = diveplane::sweep::run(&other, &r).unwrap_err().to_string();
+    assert!(err.contains("different sweep"), "{err}");
+    assert_eq!(before, std::fs::read(out.join("runs.parquet")).unwrap());
+}
+
+#[test]
+fn merge_rejects_missing_and_duplicated_ids() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = small_sweep(dir.path());
+    let s0 = dir.path().join("s0");
+    let s1 = dir.path().join("s1");
+    diveplane::sweep::run(&sweep, &opts(s0.clone(), 1, Shard { index: 0, count: 2 })).unwrap();
+    diveplane::sweep::run(&sweep, &opts(s1.clone(), 1, Shard { index: 1, count: 2 })).unwrap();
+    let err = diveplane::sweep::merge(std::slice::from_ref(&s0), &dir.path().join("m1")).unwrap_err().to_string();
+    assert!(err.contains("missing"), "{err}");
+    let err =
+        diveplane::sweep::merge(&[s0.clone(), s1.clone(), s1.clone()], &dir.path().join("m2")).unwrap_err().to_string();
+    assert!(err.contains("more than once"), "{err}");
+    diveplane::sweep::merge(&[s1, s0], &dir.path().join("m3")).unwrap();
+}
+
+fn cli_error(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap();
+    assert!(!out.status.success(), "{args:?} should fail");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn bad_sweep_input_gets_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = small_sweep(dir.path());
+    let text = std::fs::read_to_string(&sweep).unwrap();
+    let cases = [
+        (text.replace("name = \"plant.m_w\"", "name = \"plant.m_ww\""), "unknown parameter"),
+        (text.replace("low = -0.25\nhigh = 0.25", "low = 0.25\nhigh = -0.25"), "above the high end"),
+        (text.replace("std = 30.0", "std = -1.0"), "negative"),
+        (text.replace("samples = 6", "samples = 0"), "samples"),
+    ];
+    for (i, (t, needle)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&p, t).unwrap();
+        let out = dir.path().join(format!("out{i}"));
+        let err = cli_error(&["sweep", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert!(err.contains(needle) && err.contains(&format!("bad{i}.toml")), "{err}");
+        assert!(!out.exists(), "nothing written for a bad sweep file");
+    }
+    let out = dir.path().join("o");
+    for shard in ["3", "2/2", "a/b", "1/0"] {
+        let err = cli_error(&["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--shard", shard]);
+        assert!(err.contains("--shard"), "{err}");
+    }
+    // An existing output directory is never overwritten.
+    let done = dir.path().join("done");
+    diveplane::sweep::run(&sweep, &opts(done.clone(), 1, Shard { index: 0, count: 1 })).unwrap();
+    let before = std::fs::read(done.join("runs.parquet")).unwrap();
+    let err = cli_error(&["sweep", sweep.to_str().unwrap(), "--out", done.to_str().unwrap()]);
+    assert!(err.contains("nothing was overwritten"), "{err}");
+    assert_eq!(before, std::fs::read(done.join("runs.parquet")).unwrap());
+}
+
+#[test]
+fn sigint_keeps_finished_batches_and_resume_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sig");
+    let sweep = common::root().join("sweeps/bench_1000.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+        .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "2"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let status = child.wait().unwrap();
+    if status.success() {
+        return; // finished before the signal on a fast machine: nothing to resume
+    }
+    let layout = layout_of(&manifest(&out));
+    let parts: Vec<PathBuf> = std::fs::read_dir(out.join("parts")).unwrap().map(|e| e.unwrap().path()).collect();
+    for p in &parts {
+        assert_eq!(read_table(p, &layout).unwrap().len(), 500, "{} is a complete batch", p.display());
+    }
+    let ok = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+        .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume"])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    assert_eq!(read_table(&out.join("runs.parquet"), &layout).unwrap().len(), 2000);
+}

@@ -96,6 +96,30 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Print a dorsal-only scenario's model, controller and command as JSON (for bench/).
+    #[command(hide = true)]
+    ExportModel {
+        /// Scenario file.
+        scenario: PathBuf,
+    },
+    /// Time repeated runs of a scenario and print seconds per run as JSON (for bench/).
+    #[command(hide = true)]
+    Time {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Runs to time.
+        #[arg(long, default_value_t = 20)]
+        repeat: usize,
+        /// Use Dormand-Prince with this rtol (with --atol) instead of the file's integrator.
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Absolute tolerance with --rtol.
+        #[arg(long, default_value_t = 1e-10)]
+        atol: f64,
+        /// Write the last run's timeseries.csv here.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
     /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     Calibrate {
         /// Scenario file (normally scenarios/paper/fig3_nominal.toml).
@@ -144,6 +168,8 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Run { scenario, out } => cmd_run(&scenario, &out),
         Command::Paper { out, scenarios, combined } => cmd_paper(&scenarios, &combined, &out),
         Command::Calibrate { scenario, target_camber_mm } => cmd_calibrate(&scenario, target_camber_mm),
+        Command::ExportModel { scenario } => cmd_export(&scenario),
+        Command::Time { scenario, repeat, rtol, atol, csv } => cmd_time(&scenario, repeat, rtol, atol, csv.as_deref()),
         Command::Sweep { sweep, out, threads, shard, resume, csv, stop_after_batches } => {
             if threads == Some(0) {
                 bail!("--threads must be at least 1");
@@ -399,5 +425,64 @@ fn cmd_calibrate(path: &Path, target_mm: f64) -> Result<()> {
     println!("peak camber with camber_ref = {current} m: {peak_mm:.6} mm");
     println!("camber_ref for a {target_mm} mm peak: {calibrated:.6} m");
     println!("implied Z_delta = {:.6} N per m of camber", scenario.plant_model().z_delta * current / calibrated);
+    Ok(())
+}
+
+fn cmd_export(path: &Path) -> Result<()> {
+    let s = Scenario::load(path)?;
+    let diveplane::scenario::ClosedLoop::DorsalOnly(l) = &s.closed_loop else {
+        bail!("{}: export-model supports the dorsal-only controller", path.display());
+    };
+    let g = l.controller.gains();
+    let epsilon = match g.switching {
+        diveplane::control::Switching::Saturation { epsilon } => Some(epsilon),
+        diveplane::control::Switching::Sign => None,
+    };
+    let lambda_c = match l.command {
+        diveplane::control::CommandGenerator::FourthOrder { lambda, .. } => lambda,
+        _ => bail!("{}: export-model supports the fourth-order command", path.display()),
+    };
+    let v = json!({
+        "plant": l.plant.coefficients_json(),
+        "controller": {
+            "nominal": VehicleModel::new(&s.nominal).coefficients_json(),
+            "c_tilde": l.controller.c_tilde(),
+            "b": s.analysis.b.as_slice(),
+            "lambda": g.lambda,
+            "k1": g.k1,
+            "k2": g.k2,
+            "epsilon": epsilon,
+        },
+        "command": {"lambda_c": lambda_c, "initial_depth": s.initial[0], "target_depth": s.target_depth()},
+        "duration_s": s.sampling.t_end,
+        "sample_s": s.sampling.dt,
+        "has_waves": l.waves.is_some(),
+    });
+    println!("{}", serde_json::to_string_pretty(&v)?);
+    Ok(())
+}
+
+fn cmd_time(path: &Path, repeat: usize, rtol: Option<f64>, atol: f64, csv: Option<&Path>) -> Result<()> {
+    let mut s = Scenario::load(path)?;
+    if let Some(rtol) = rtol {
+        s.integrator =
+            diveplane::scenario::Integrator::Dopri5(diveplane::sim::Tolerances { rtol, atol, ..Default::default() });
+    }
+    let repeat = repeat.max(1);
+    let mut last = None;
+    let t0 = std::time::Instant::now();
+    for _ in 0..repeat {
+        last = Some(s.run().map_err(|f| anyhow::anyhow!("{}: {}", path.display(), f.error))?);
+    }
+    let per_run = t0.elapsed().as_secs_f64() / repeat as f64;
+    let r = last.expect("at least one run");
+    if let Some(p) = csv {
+        let bytes = output::timeseries::to_csv(&r.samples, s.target_depth())?;
+        output::write_atomic(p, &bytes)?;
+    }
+    println!(
+        "{}",
+        json!({"seconds_per_run": per_run, "repeat": repeat, "rhs_evals": r.stats.rhs_evals, "steps": r.stats.accepted})
+    );
     Ok(())
 }

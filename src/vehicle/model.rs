@@ -122,6 +122,28 @@ impl VehicleModel {
         }
     }
 
+    /// Every SI coefficient the right-hand side uses, for re-implementing the model
+    /// elsewhere (the Python comparison in `bench/`).
+    pub fn coefficients_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "speed": self.speed,
+            "mass": self.mass,
+            "weight": self.weight,
+            "x_gb": self.x_gb,
+            "z_gb": self.z_gb,
+            "z_delta": self.z_delta,
+            "m_delta": self.m_delta,
+            "z_w": self.z_w,
+            "z_q_net": self.z_q_net,
+            "m_w": self.m_w,
+            "m_q_net": self.m_q_net,
+            "mass_inv": self.mass_inv,
+            "half_rho_cd": self.half_rho_cd,
+            "stations": self.profile.stations(),
+            "theta_max": self.theta_max,
+        })
+    }
+
     /// The breadth profile of the crossflow integral.
     pub fn profile(&self) -> &BreadthProfile {
         &self.profile

@@ -168,13 +168,7 @@ impl PitchModel {
         let mut acc = Vector2::zeros();
         for j in 0..=n {
             let tau = j as f64 * h;
-            let w = if j == 0 || j == n {
-                1.0
-            } else if j % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
+            let w = crate::math::simpson_weight(j, n);
             let e = (self.a_p * (self.period - tau)).exp();
             acc += e.column(0) * (w * d2(t0 + tau));
         }
@@ -211,13 +205,7 @@ mod tests {
         let mut acc = Vector2::zeros();
         for j in 0..=n {
             let tau = j as f64 * h;
-            let w = if j == 0 || j == n {
-                1.0
-            } else if j % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
+            let w = crate::math::simpson_weight(j, n);
             acc += (a * (t - tau)).exp().column(0) * (w * e.at(omega, tau));
         }
         let brute = acc * (h / 3.0);

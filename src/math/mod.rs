@@ -1,4 +1,15 @@
-//! Numerical building blocks: dual numbers and polynomials.
+//! Numerical building blocks: dual numbers, polynomials, quadrature weights.
 
 pub mod dual;
 pub mod poly;
+
+/// Composite Simpson weight of node `j` of `n` (even) intervals: 1, 4, 2, 4, ..., 4, 1.
+pub fn simpson_weight(j: usize, n: usize) -> f64 {
+    if j == 0 || j == n {
+        1.0
+    } else if j % 2 == 1 {
+        4.0
+    } else {
+        2.0
+    }
+}

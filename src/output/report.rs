@@ -25,6 +25,12 @@ pub struct ReportEntry {
     pub paper: BTreeMap<String, PaperValue>,
 }
 
+/// `| metric | <scenario> ... |` and its rule.
+fn table_header(out: &mut String, entries: &[ReportEntry]) {
+    let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
+    let _ = writeln!(out, "| metric | {} |\n|---|{}", names.join(" | "), "---|".repeat(names.len()));
+}
+
 /// Four significant digits, compact.
 pub fn fmt_num(v: f64) -> String {
     if v == 0.0 {
@@ -98,17 +104,8 @@ pub fn render(analysis: &LinearAnalysis, entries: &[ReportEntry], combined: &[Re
     );
 
     let _ = writeln!(out, "## Every metric of every scenario\n");
-    let metric_names: Vec<&str> = Summary::metric_names().to_vec();
-    let _ = write!(out, "| metric |");
-    for e in entries {
-        let _ = write!(out, " {} |", e.name);
-    }
-    let _ = write!(out, "\n|---|");
-    for _ in entries {
-        let _ = write!(out, "---|");
-    }
-    let _ = writeln!(out);
-    for m in &metric_names {
+    table_header(&mut out, entries);
+    for m in &Summary::REPORT_METRICS {
         let _ = write!(out, "| {m} |");
         for e in entries {
             let cell = match &e.outcome {
@@ -181,15 +178,7 @@ fn render_combined(out: &mut String, entries: &[ReportEntry]) {
         out,
         "The paper derives the combined system of Fig. 2 (adaptive sliding-mode depth, Eq. 9-20, and the discrete adaptive predictive Strouhal pitch law, Eq. 21-38) but simulates only the dorsal-only law. These runs use the Section C wave and the foil model of `vehicles/paper.toml`. The passive baseline holds both foils at St* and controls depth with Eq. (56), the only depth law that needs no pitch control.\n"
     );
-    let _ = write!(out, "| metric |");
-    for e in entries {
-        let _ = write!(out, " {} |", e.name);
-    }
-    let _ = write!(out, "\n|---|");
-    for _ in entries {
-        let _ = write!(out, "---|");
-    }
-    let _ = writeln!(out);
+    table_header(out, entries);
     let values: Vec<Option<serde_json::Value>> =
         entries.iter().map(|e| e.outcome.as_ref().ok().and_then(|s| serde_json::to_value(s).ok())).collect();
     for (key, heading) in COMBINED_KEYS {

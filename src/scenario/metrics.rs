@@ -153,20 +153,18 @@ impl Summary {
         }
     }
 
-    /// Names of the physical metrics, in report order.
-    pub fn metric_names() -> [&'static str; 9] {
-        [
-            "max_depth_error_m",
-            "max_output_error_m",
-            "max_camber_m",
-            "max_pitch_deg",
-            "max_pitch_rad",
-            "settling_time_s",
-            "final_depth_m",
-            "steady_depth_oscillation_pp_m",
-            "steady_pitch_amplitude_deg",
-        ]
-    }
+    /// The physical metrics of the paper-scenario report, in order.
+    pub const REPORT_METRICS: [&'static str; 9] = [
+        "max_depth_error_m",
+        "max_output_error_m",
+        "max_camber_m",
+        "max_pitch_deg",
+        "max_pitch_rad",
+        "settling_time_s",
+        "final_depth_m",
+        "steady_depth_oscillation_pp_m",
+        "steady_pitch_amplitude_deg",
+    ];
 
     /// Every scalar metric a sweep records, `(key, value)`; `None` when undefined.
     pub fn sweep_metrics(&self) -> [(&'static str, Option<f64>); 13] {
@@ -187,18 +185,9 @@ impl Summary {
         ]
     }
 
-    /// `(key, value)` pairs of the physical metrics, in report order.
+    /// `(key, value)` pairs of the report's metrics, in [`Summary::REPORT_METRICS`] order.
     pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
-        vec![
-            ("max_depth_error_m", Some(self.max_depth_error_m)),
-            ("max_output_error_m", Some(self.max_output_error_m)),
-            ("max_camber_m", Some(self.max_camber_m)),
-            ("max_pitch_deg", Some(self.max_pitch_deg)),
-            ("max_pitch_rad", Some(self.max_pitch_rad)),
-            ("settling_time_s", self.settling_time_s),
-            ("final_depth_m", Some(self.final_depth_m)),
-            ("steady_depth_oscillation_pp_m", Some(self.steady_depth_oscillation_pp_m)),
-            ("steady_pitch_amplitude_deg", Some(self.steady_pitch_amplitude_deg)),
-        ]
+        let all = self.sweep_metrics();
+        Self::REPORT_METRICS.iter().filter_map(|k| all.iter().find(|(n, _)| n == k).copied()).collect()
     }
 }

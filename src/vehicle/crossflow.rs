@@ -126,13 +126,7 @@ mod tests {
         let (mut f, mut m) = (0.0, 0.0);
         for i in 0..=n {
             let x = a + i as f64 * h;
-            let c = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
+            let c = crate::math::simpson_weight(i, n);
             let u = w - x * q;
             let v = profile.breadth_at(x) * u * u.abs();
             f += c * v;

@@ -105,3 +105,20 @@ fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
     let partial = std::fs::read_to_string(out_dir.join("timeseries.partial.csv")).unwrap();
     assert!(partial.lines().count() > 10);
 }
+
+#[test]
+fn analyze_pitch_model_prints_the_discrete_model() {
+    let out =
+        cli(&["analyze", common::paper_vehicle().to_str().unwrap(), "--json", "--pitch-model", "--frequency-hz", "10"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p = &v["pitch_model"];
+    assert!((p["period_s"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+    for key in ["a_p", "a_c", "b_c", "arma", "predictor", "effectiveness", "d_c_equilibrium_offset"] {
+        assert!(!p[key].is_null(), "{key}");
+    }
+    assert_eq!(p["predictor"]["v"].as_array().unwrap().len(), 3);
+    let bad = cli(&["analyze", common::paper_vehicle().to_str().unwrap(), "--pitch-model", "--frequency-hz", "0"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("T_p"));
+}

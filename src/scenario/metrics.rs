@@ -166,23 +166,42 @@ impl Summary {
         "steady_pitch_amplitude_deg",
     ];
 
-    /// Every scalar metric a sweep records, `(key, value)`; `None` when undefined.
+    /// Names of the scalar metrics a sweep records, in column order.
+    pub const SWEEP_METRICS: [&'static str; 13] = [
+        "max_depth_error_m",
+        "max_output_error_m",
+        "max_camber_m",
+        "max_pitch_deg",
+        "max_pitch_rad",
+        "settling_time_s",
+        "final_depth_m",
+        "steady_depth_oscillation_pp_m",
+        "steady_pitch_amplitude_deg",
+        "steady_pitch_offset_deg",
+        "pitch_rms_after_deg",
+        "depth_rms_after_m",
+        "rhs_evals",
+    ];
+
+    /// Every scalar metric a sweep records, `(key, value)` in [`Summary::SWEEP_METRICS`]
+    /// order; `None` when undefined.
     pub fn sweep_metrics(&self) -> [(&'static str, Option<f64>); 13] {
-        [
-            ("max_depth_error_m", Some(self.max_depth_error_m)),
-            ("max_output_error_m", Some(self.max_output_error_m)),
-            ("max_camber_m", Some(self.max_camber_m)),
-            ("max_pitch_deg", Some(self.max_pitch_deg)),
-            ("max_pitch_rad", Some(self.max_pitch_rad)),
-            ("settling_time_s", self.settling_time_s),
-            ("final_depth_m", Some(self.final_depth_m)),
-            ("steady_depth_oscillation_pp_m", Some(self.steady_depth_oscillation_pp_m)),
-            ("steady_pitch_amplitude_deg", Some(self.steady_pitch_amplitude_deg)),
-            ("steady_pitch_offset_deg", Some(self.steady_pitch_offset_deg)),
-            ("pitch_rms_after_deg", Some(self.pitch_rms_after_deg)),
-            ("depth_rms_after_m", Some(self.depth_rms_after_m)),
-            ("rhs_evals", Some(self.rhs_evals as f64)),
-        ]
+        let values = [
+            Some(self.max_depth_error_m),
+            Some(self.max_output_error_m),
+            Some(self.max_camber_m),
+            Some(self.max_pitch_deg),
+            Some(self.max_pitch_rad),
+            self.settling_time_s,
+            Some(self.final_depth_m),
+            Some(self.steady_depth_oscillation_pp_m),
+            Some(self.steady_pitch_amplitude_deg),
+            Some(self.steady_pitch_offset_deg),
+            Some(self.pitch_rms_after_deg),
+            Some(self.depth_rms_after_m),
+            Some(self.rhs_evals as f64),
+        ];
+        std::array::from_fn(|i| (Self::SWEEP_METRICS[i], values[i]))
     }
 
     /// `(key, value)` pairs of the report's metrics, in [`Summary::REPORT_METRICS`] order.

@@ -16,7 +16,7 @@ use crate::control::pitch_model::PitchModel;
 use crate::control::{CommandGenerator, ControlError, DorsalOnlyController, DorsalOnlyGains, Switching};
 use crate::disturbance::WaveDisturbance;
 use crate::foils::{FoilCoefficientModel, FoilPair};
-use crate::sim::combined_loop::{CombinedLoop, CycleLog, DepthLaw, PitchLaw, PitchSetpoint};
+use crate::sim::combined_loop::{CombinedLoop, CycleLog, CycleState, DepthLaw, PitchLaw, PitchSetpoint};
 use crate::sim::{DormandPrince, DorsalLoop, Rk4, Sample, Sampling, SimError, StepStats, Tolerances};
 use crate::vehicle::{VehicleModel, VehicleParams};
 use std::path::{Path, PathBuf};
@@ -220,16 +220,18 @@ impl Scenario {
                     }
                 };
                 pitch_model = Some(model);
-                ClosedLoop::Combined(CombinedLoop::new(
-                    plant_model,
+                let cycles = CycleState::at(foils.st_star);
+                ClosedLoop::Combined(CombinedLoop {
+                    plant: plant_model,
                     depth,
                     pitch,
                     foils,
                     command,
                     waves,
                     setpoint,
-                    estimates,
-                ))
+                    initial_estimates: estimates,
+                    cycles,
+                })
             }
         };
         let s = &file.simulation;

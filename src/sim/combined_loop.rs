@@ -103,10 +103,24 @@ pub struct CombinedLoop {
     pub setpoint: PitchSetpoint,
     /// Initial (eta^, F^_d1, F^_d2).
     pub initial_estimates: [f64; ESTIMATES],
+    /// The per-cycle state; start it with [`CycleState::at`] St*.
+    pub cycles: CycleState,
+}
+
+/// The discrete state the flap-cycle events update.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleState {
     st: [f64; 2],
-    cycle: usize,
+    next: usize,
     clip_count: usize,
     log: Vec<CycleLog>,
+}
+
+impl CycleState {
+    /// Both foils at `st_star`, before the first cycle.
+    pub fn at(st_star: f64) -> Self {
+        Self { st: [st_star; 2], next: 0, clip_count: 0, log: Vec::new() }
+    }
 }
 
 /// The continuous part of one evaluation.
@@ -120,38 +134,9 @@ struct Evaluation {
 }
 
 impl CombinedLoop {
-    /// A loop whose foils start at St*.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        plant: VehicleModel,
-        depth: DepthLaw,
-        pitch: PitchLaw,
-        foils: FoilPair,
-        command: CommandGenerator,
-        waves: Option<WaveDisturbance>,
-        setpoint: PitchSetpoint,
-        initial_estimates: [f64; ESTIMATES],
-    ) -> Self {
-        let st = [foils.st_star; 2];
-        Self {
-            plant,
-            depth,
-            pitch,
-            foils,
-            command,
-            waves,
-            setpoint,
-            initial_estimates,
-            st,
-            cycle: 0,
-            clip_count: 0,
-            log: Vec::new(),
-        }
-    }
-
     /// Times a requested St or A was clipped.
     pub fn clip_count(&self) -> usize {
-        self.clip_count
+        self.cycles.clip_count
     }
 
     fn plant_state(x: &SVector<f64, COMBINED_STATES>) -> [f64; 4] {
@@ -161,7 +146,7 @@ impl CombinedLoop {
     fn evaluate(&self, t: f64, x: &SVector<f64, COMBINED_STATES>) -> Result<Evaluation, ControlError> {
         let p = Self::plant_state(x);
         let r = self.command.reference(t);
-        let foil = self.foils.forces(t, self.st);
+        let foil = self.foils.forces(t, self.cycles.st);
         Ok(match &self.depth {
             DepthLaw::AdaptiveSliding(law) => {
                 let est = [x[5], x[6], x[7], x[8], x[9]];
@@ -209,8 +194,8 @@ impl CombinedLoop {
             zdot_f: d.zdot_fluid,
             f_p: ev.foil.0,
             m_p: ev.foil.1,
-            st: self.st,
-            tip: self.st.map(|s| self.foils.tip_travel(s)),
+            st: self.cycles.st,
+            tip: self.cycles.st.map(|s| self.foils.tip_travel(s)),
             theta_star: self.setpoint.at(t),
         })
     }
@@ -237,11 +222,11 @@ impl CombinedLoop {
             samples.push(sys.sample(t, x)?);
             Ok(())
         });
-        let rho_max = sys.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
+        let rho_max = sys.cycles.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
         CombinedRun {
             samples,
-            cycles: sys.log,
-            clip_count: sys.clip_count,
+            cycles: sys.cycles.log,
+            clip_count: sys.cycles.clip_count,
             estimate_max_abs: estimates_max.max(rho_max),
             outcome,
         }
@@ -286,7 +271,7 @@ impl Monitored<COMBINED_STATES> for CombinedLoop {
     fn next_event(&self) -> Option<f64> {
         match self.pitch {
             PitchLaw::Held => None,
-            PitchLaw::AdaptivePredictive(_) => Some(self.cycle as f64 * self.foils.period()),
+            PitchLaw::AdaptivePredictive(_) => Some(self.cycles.next as f64 * self.foils.period()),
         }
     }
     fn on_event(&mut self, t: f64, x: &SVector<f64, COMBINED_STATES>) -> Result<(), ControlError> {
@@ -300,10 +285,10 @@ impl Monitored<COMBINED_STATES> for CombinedLoop {
         let st = limited.map(|(s, _, _)| s);
         let clipped = limited.iter().any(|l| l.2);
         ctrl.commit([st[0] - st_star, st[1] - st_star]);
-        self.clip_count += usize::from(clipped);
-        self.st = st;
-        self.log.push(CycleLog {
-            k: self.cycle,
+        self.cycles.clip_count += usize::from(clipped);
+        self.cycles.st = st;
+        self.cycles.log.push(CycleLog {
+            k: self.cycles.next,
             t,
             theta_err,
             st,
@@ -312,7 +297,7 @@ impl Monitored<COMBINED_STATES> for CombinedLoop {
             prediction_error: upd.prediction_error,
             estimate: ctrl.estimate(),
         });
-        self.cycle += 1;
+        self.cycles.next += 1;
         Ok(())
     }
 }

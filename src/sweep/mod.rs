@@ -20,8 +20,7 @@ use store::{Layout, Row, Status};
 
 /// Metric columns, as [`crate::scenario::Summary::sweep_metrics`] names them.
 pub fn metric_names() -> Vec<String> {
-    let dummy = crate::scenario::Summary::from_samples(&[], 1.0, Default::default());
-    dummy.sweep_metrics().iter().map(|(k, _)| k.to_string()).collect()
+    crate::scenario::Summary::SWEEP_METRICS.iter().map(|k| k.to_string()).collect()
 }
 
 /// `K/N`: run the ids with `id % N == K`.
@@ -248,7 +247,9 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
                         failed.fetch_add(1, Ordering::Relaxed);
                     }
                     bar.inc(1);
-                    bar.set_message(format!("failed {}", failed.load(Ordering::Relaxed)));
+                    if !bar.is_hidden() {
+                        bar.set_message(format!("failed {}", failed.load(Ordering::Relaxed)));
+                    }
                     row
                 })
                 .collect()

@@ -95,10 +95,22 @@ fn a_vanishing_b_star_stops_the_run_with_time_and_state() {
 /// own): a change to the stepper, the error norm or the loop's states shows up here. With the
 /// command model integrated alongside the plant and no step cap the run takes 307 steps; with
 /// the reference in closed form it took 1,735 (454 with it integrated but steps capped at 0.1 s).
+/// Not growing the step right after a rejection (as SciPy's RK45 and Hairer's DOPRI5 do) took
+/// the rejections from 5 to 3 and the evaluations from 1,874 to SciPy's 1,862.
 #[test]
 fn fig3_solver_statistics_are_pinned() {
     let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
     s.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() });
     let st = s.run().unwrap().stats;
-    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (307, 5, 1874), "{st:?}");
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (307, 3, 1862), "{st:?}");
+}
+
+/// The same for the Section C wave at the sweeps' rtol 1e-6: the switching layer and the
+/// crossflow's |u|u make the right-hand side rough: the rule above took the rejections from
+/// 739 to 531 and the evaluations from 14,048 to 13,118.
+#[test]
+fn wave_solver_statistics_are_pinned() {
+    let s = Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
+    let st = s.run().unwrap().stats;
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1655, 531, 13118), "{st:?}");
 }

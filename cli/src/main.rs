@@ -589,8 +589,9 @@ fn sweep_figures(out: &Path, summary: &diveplane_sweep::stats::SweepSummary) -> 
     let text = std::fs::read_to_string(&manifest_path).with_context(|| manifest_path.display().to_string())?;
     let manifest: diveplane_sweep::Manifest = serde_json::from_str(&text)?;
     let layout = diveplane_sweep::layout_of(&manifest);
-    let rows = diveplane_sweep::store::read_table(&out.join("runs.parquet"), &layout)?;
-    for (stem, title, panels) in summary.figure_panels(&layout, &rows) {
+    let runs = out.join("runs.parquet");
+    let table = diveplane_sweep::store::ParquetColumns::open(&runs, &layout)?;
+    for (stem, title, panels) in summary.figure_panels_from(&layout, &table)? {
         render::write_figure(out, stem, &title, &panels).map_err(anyhow::Error::msg)?;
     }
     Ok(())

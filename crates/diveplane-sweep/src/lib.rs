@@ -318,31 +318,48 @@ fn finish(
 ) -> Result<SweepSummary, SweepError> {
     let runs_path = out.join("runs.parquet");
     let mut writer = store::TableWriter::create(&runs_path, layout)?;
+    // The CSV streams into a temporary file too: a million rows are far larger as text.
+    let csv_path = out.join("runs.csv");
+    let csv_tmp = out.join(format!(".runs.csv.tmp{}", std::process::id()));
     let mut csv_writer = if csv {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(layout.columns()).map_err(|e| io_err(out, e))?;
+        let file = std::fs::File::create(&csv_tmp).map_err(|e| io_err(&csv_tmp, e))?;
+        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        w.write_record(layout.columns()).map_err(|e| io_err(&csv_tmp, e))?;
         Some(w)
     } else {
         None
     };
-    let mut all = Vec::new();
     for b in 0..parts {
         let rows = store::read_table(&part_path(out, b), layout)?;
         writer.write(&rows)?;
         if let Some(w) = csv_writer.as_mut() {
-            store::write_csv_rows(w, &rows).map_err(|e| io_err(out, e))?;
+            store::write_csv_rows(w, &rows).map_err(|e| io_err(&csv_tmp, e))?;
         }
-        all.extend(rows);
     }
     writer.finish()?;
     if let Some(w) = csv_writer {
-        let bytes = w.into_inner().map_err(|e| io_err(out, e))?;
-        let p = out.join("runs.csv");
-        diveplane::output::write_atomic(&p, &bytes).map_err(|e| io_err(&p, e))?;
+        let file = w.into_inner().map_err(|e| io_err(&csv_tmp, e))?.into_inner().map_err(|e| io_err(&csv_tmp, e))?;
+        file.sync_all().map_err(|e| io_err(&csv_tmp, e))?;
+        std::fs::rename(&csv_tmp, &csv_path).map_err(|e| io_err(&csv_path, e))?;
     }
-    let summary = summarize(out, &manifest.name, layout, &all)?;
+    let summary = summarize_table(out, &manifest.name, layout)?;
     remove_temporaries(out)?;
     Ok(summary)
+}
+
+/// Writes `summary.json` from `out/runs.parquet`, read one column at a time.
+fn summarize_table(out: &Path, name: &str, layout: &Layout) -> Result<SweepSummary, SweepError> {
+    let path = out.join("runs.parquet");
+    let table = store::ParquetColumns::open(&path, layout)?;
+    let summary = SweepSummary::from_columns(name, layout, &table)?;
+    write_summary(out, &summary)?;
+    Ok(summary)
+}
+
+fn write_summary(out: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
+    let p = out.join("summary.json");
+    let json = serde_json::to_vec_pretty(summary).map_err(|e| io_err(&p, e))?;
+    diveplane::output::write_atomic(&p, &json).map_err(|e| io_err(&p, e))
 }
 
 /// Removes the temporaries an interrupted writer left in `out` and `out/parts` (hidden
@@ -363,9 +380,7 @@ fn remove_temporaries(out: &Path) -> Result<(), SweepError> {
 
 fn summarize(out: &Path, name: &str, layout: &Layout, rows: &[Row]) -> Result<SweepSummary, SweepError> {
     let summary = SweepSummary::new(name, layout, rows);
-    let p = out.join("summary.json");
-    let json = serde_json::to_vec_pretty(&summary).map_err(|e| io_err(&p, e))?;
-    diveplane::output::write_atomic(&p, &json).map_err(|e| io_err(&p, e))?;
+    write_summary(out, &summary)?;
     Ok(summary)
 }
 

@@ -119,13 +119,62 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
+/// Where the statistics read their columns: rows in memory, or a Parquet table one column
+/// at a time ([`crate::store::ParquetColumns`]), so that a million-run summary holds one or
+/// two columns at once rather than the table.
+pub trait Columns {
+    /// A failure to read a column.
+    type Error;
+    /// The number of runs.
+    fn runs(&self) -> Result<usize, Self::Error>;
+    /// Parameter `p` of every run.
+    fn param(&self, p: usize) -> Result<Vec<f64>, Self::Error>;
+    /// Metric `m` of every run (None where undefined).
+    fn metric(&self, m: usize) -> Result<Vec<Option<f64>>, Self::Error>;
+    /// The status of every run.
+    fn statuses(&self) -> Result<Vec<Status>, Self::Error>;
+}
+
+impl Columns for [Row] {
+    type Error = std::convert::Infallible;
+    fn runs(&self) -> Result<usize, Self::Error> {
+        Ok(self.len())
+    }
+    fn param(&self, p: usize) -> Result<Vec<f64>, Self::Error> {
+        Ok(self.iter().map(|r| r.params[p]).collect())
+    }
+    fn metric(&self, m: usize) -> Result<Vec<Option<f64>>, Self::Error> {
+        Ok(self.iter().map(|r| r.metrics[m]).collect())
+    }
+    fn statuses(&self) -> Result<Vec<Status>, Self::Error> {
+        Ok(self.iter().map(|r| r.status).collect())
+    }
+}
+
+/// At most this many points per scatter panel: a million-point scatter draws no more than
+/// an even thinning of it does, and costs minutes of rendering.
+pub const MAX_SCATTER_POINTS: usize = 20_000;
+
+fn finite(v: &[Option<f64>]) -> Vec<f64> {
+    v.iter().filter_map(|x| *x).filter(|x| x.is_finite()).collect()
+}
+
 impl SweepSummary {
     /// Statistics of `rows` (in any order).
     pub fn new(name: &str, layout: &Layout, rows: &[Row]) -> Self {
-        let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+        match Self::from_columns(name, layout, rows) {
+            Ok(s) => s,
+            Err(never) => match never {},
+        }
+    }
+
+    /// Statistics read column by column from `table` (in any row order).
+    pub fn from_columns<C: Columns + ?Sized>(name: &str, layout: &Layout, table: &C) -> Result<Self, C::Error> {
+        let statuses = table.statuses()?;
+        let count = |s: Status| statuses.iter().filter(|&&r| r == s).count();
         let mut metrics = BTreeMap::new();
         for (m, key) in layout.metrics.iter().enumerate() {
-            let mut v: Vec<f64> = rows.iter().filter_map(|r| r.metrics[m]).filter(|x| x.is_finite()).collect();
+            let mut v = finite(&table.metric(m)?);
             if v.is_empty() {
                 continue;
             }
@@ -144,9 +193,9 @@ impl SweepSummary {
         }
         let mut failure_rate = BTreeMap::new();
         for (p, name) in layout.params.iter().enumerate() {
-            let (lo, hi) = rows
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r.params[p]), hi.max(r.params[p])));
+            let values = table.param(p)?;
+            let (lo, hi) =
+                values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
             let width = if hi > lo { (hi - lo) / BINS as f64 } else { 1.0 };
             let mut bins: Vec<Bin> = (0..BINS)
                 .map(|b| Bin {
@@ -157,10 +206,10 @@ impl SweepSummary {
                     failure_rate: 0.0,
                 })
                 .collect();
-            for r in rows {
-                let b = (((r.params[p] - lo) / width) as usize).min(BINS - 1);
+            for (v, status) in values.iter().zip(&statuses) {
+                let b = (((v - lo) / width) as usize).min(BINS - 1);
                 bins[b].runs += 1;
-                bins[b].failed += usize::from(r.status != Status::Ok);
+                bins[b].failed += usize::from(*status != Status::Ok);
             }
             for b in &mut bins {
                 b.failure_rate = if b.runs > 0 { b.failed as f64 / b.runs as f64 } else { 0.0 };
@@ -172,42 +221,57 @@ impl SweepSummary {
             let Some(m) = layout.metrics.iter().position(|k| k == key) else {
                 continue;
             };
-            let ok: Vec<&Row> = rows.iter().filter(|r| r.metrics[m].is_some_and(f64::is_finite)).collect();
-            let y: Vec<f64> = ok.iter().map(|r| r.metrics[m].unwrap_or(0.0)).collect();
-            let mut list: Vec<Influence> = layout
-                .params
-                .iter()
-                .enumerate()
-                .map(|(p, name)| {
-                    let x: Vec<f64> = ok.iter().map(|r| r.params[p]).collect();
-                    Influence { parameter: name.clone(), spearman: spearman(&x, &y) }
-                })
-                .collect();
+            let metric = table.metric(m)?;
+            let ok: Vec<usize> = (0..metric.len()).filter(|&i| metric[i].is_some_and(f64::is_finite)).collect();
+            let y: Vec<f64> = ok.iter().map(|&i| metric[i].unwrap_or(0.0)).collect();
+            drop(metric);
+            let mut list = Vec::with_capacity(layout.params.len());
+            for (p, name) in layout.params.iter().enumerate() {
+                let values = table.param(p)?;
+                let x: Vec<f64> = ok.iter().map(|&i| values[i]).collect();
+                list.push(Influence { parameter: name.clone(), spearman: spearman(&x, &y) });
+            }
             list.sort_by(|a, b| b.spearman.abs().total_cmp(&a.spearman.abs()).then(a.parameter.cmp(&b.parameter)));
             influence.insert(key.to_string(), list);
         }
-        Self {
+        Ok(Self {
             name: name.to_string(),
-            runs: rows.len(),
+            runs: table.runs()?,
             ok: count(Status::Ok),
             diverged: count(Status::Diverged),
             error: count(Status::Error),
             metrics,
             failure_rate,
             influence,
-        }
+        })
     }
 
     /// The figures of a sweep as `(file stem, title, panels)`: `histograms` of the main
     /// metrics, and `influence`, each metric against its most influential parameters.
     pub fn figure_panels(&self, layout: &Layout, rows: &[Row]) -> Vec<(&'static str, String, Vec<Panel>)> {
+        match self.figure_panels_from(layout, rows) {
+            Ok(f) => f,
+            Err(never) => match never {},
+        }
+    }
+
+    /// [`Self::figure_panels`] reading the columns it draws from `table`. Histograms count
+    /// every run; a scatter panel shows at most [`MAX_SCATTER_POINTS`], an even thinning in
+    /// run order.
+    #[allow(clippy::type_complexity)]
+    pub fn figure_panels_from<C: Columns + ?Sized>(
+        &self,
+        layout: &Layout,
+        table: &C,
+    ) -> Result<Vec<(&'static str, String, Vec<Panel>)>, C::Error> {
         let mut hist = Vec::new();
         let mut scatter = Vec::new();
         for key in MAIN_METRICS {
             let Some(m) = layout.metrics.iter().position(|k| k == key) else {
                 continue;
             };
-            let v: Vec<f64> = rows.iter().filter_map(|r| r.metrics[m]).filter(|x| x.is_finite()).collect();
+            let metric = table.metric(m)?;
+            let v = finite(&metric);
             if v.is_empty() {
                 continue;
             }
@@ -230,11 +294,15 @@ impl SweepSummary {
                 y_label: "runs".into(),
                 series: vec![Series { label: "count".into(), points: outline, markers: false }],
             });
+            let stride = metric.len().div_ceil(MAX_SCATTER_POINTS).max(1);
             for inf in self.influence.get(key).into_iter().flatten().take(2) {
                 let p = layout.params.iter().position(|n| *n == inf.parameter).unwrap_or(0);
-                let pts: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.metrics[m].map(|y| (r.params[p], y))).collect();
+                let values = table.param(p)?;
+                let pts: Vec<(f64, f64)> =
+                    metric.iter().zip(&values).step_by(stride).filter_map(|(y, x)| y.map(|y| (*x, y))).collect();
+                let shown = if stride > 1 { format!(", every {stride}th run") } else { String::new() };
                 scatter.push(Panel {
-                    title: format!("{key} vs {} (Spearman {:+.2})", inf.parameter, inf.spearman),
+                    title: format!("{key} vs {} (Spearman {:+.2}{shown})", inf.parameter, inf.spearman),
                     x_label: inf.parameter.clone(),
                     y_label: key.to_string(),
                     series: vec![Series { label: "run".into(), points: pts, markers: true }],
@@ -249,6 +317,6 @@ impl SweepSummary {
                 scatter,
             ));
         }
-        out
+        Ok(out)
     }
 }

@@ -58,13 +58,14 @@ fn column_statistics_equal_row_statistics() {
 }
 
 #[test]
-fn scatter_panels_are_thinned_evenly_and_say_so() {
-    let layout = Layout { params: vec!["plant.m_w".into()], metrics: vec!["max_camber_m".into()] };
-    let n = 3 * MAX_SCATTER_POINTS + 7;
+fn scatter_panels_are_thinned_without_aliasing_the_grid() {
+    let layout = Layout { params: vec!["waves.amplitude_scale".into()], metrics: vec!["max_camber_m".into()] };
+    // Run ids alternate between two grid points, as a sweep with a two-value grid does.
+    let n = 4 * MAX_SCATTER_POINTS + 7;
     let rows: Vec<Row> = (0..n as u64)
         .map(|id| Row {
             id,
-            params: vec![id as f64],
+            params: vec![(id % 2) as f64],
             metrics: vec![Some(2.0 * id as f64)],
             status: Status::Ok,
             message: String::new(),
@@ -76,8 +77,9 @@ fn scatter_panels_are_thinned_evenly_and_say_so() {
     assert_eq!(histogram.title, format!("max_camber_m ({n} runs)"), "histograms count every run");
     let scatter = &figures[1].2[0];
     let points = &scatter.series[0].points;
-    assert!(points.len() <= MAX_SCATTER_POINTS, "{}", points.len());
-    assert_eq!(points[0], (0.0, 0.0));
-    assert_eq!(points[1], (4.0, 8.0), "every 4th run");
-    assert!(scatter.title.contains("every 4th run"), "{}", scatter.title);
+    let shown = points.len() as f64;
+    assert!((shown - n as f64 / 5.0).abs() < 0.05 * shown, "about 1 in 5 runs: {shown}");
+    let waves = points.iter().filter(|p| p.0 == 1.0).count() as f64;
+    assert!((waves / shown - 0.5).abs() < 0.02, "both grid points are shown: {waves} of {shown}");
+    assert!(scatter.title.contains("1 run in 5"), "{}", scatter.title);
 }

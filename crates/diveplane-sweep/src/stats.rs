@@ -151,9 +151,18 @@ impl Columns for [Row] {
     }
 }
 
-/// At most this many points per scatter panel: a million-point scatter draws no more than
-/// an even thinning of it does, and costs minutes of rendering.
+/// About this many points at most per scatter panel: a million-point scatter shows no more
+/// than a thinned one does, and costs minutes of rendering and a huge SVG.
 pub const MAX_SCATTER_POINTS: usize = 20_000;
+
+/// SplitMix64's finaliser: which runs a thinned scatter shows. A hash, not every k-th run,
+/// because run ids interleave grid points (every even run is the same grid value).
+fn scatter_hash(i: u64) -> u64 {
+    let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
 
 fn finite(v: &[Option<f64>]) -> Vec<f64> {
     v.iter().filter_map(|x| *x).filter(|x| x.is_finite()).collect()
@@ -256,8 +265,9 @@ impl SweepSummary {
     }
 
     /// [`Self::figure_panels`] reading the columns it draws from `table`. Histograms count
-    /// every run; a scatter panel shows at most [`MAX_SCATTER_POINTS`], an even thinning in
-    /// run order.
+    /// every run; a scatter panel shows about [`MAX_SCATTER_POINTS`] at most, a fixed
+    /// pseudo-random 1-in-k choice of runs (the same for every panel and every run of the
+    /// sweep).
     #[allow(clippy::type_complexity)]
     pub fn figure_panels_from<C: Columns + ?Sized>(
         &self,
@@ -294,13 +304,18 @@ impl SweepSummary {
                 y_label: "runs".into(),
                 series: vec![Series { label: "count".into(), points: outline, markers: false }],
             });
-            let stride = metric.len().div_ceil(MAX_SCATTER_POINTS).max(1);
+            let stride = metric.len().div_ceil(MAX_SCATTER_POINTS).max(1) as u64;
             for inf in self.influence.get(key).into_iter().flatten().take(2) {
                 let p = layout.params.iter().position(|n| *n == inf.parameter).unwrap_or(0);
                 let values = table.param(p)?;
-                let pts: Vec<(f64, f64)> =
-                    metric.iter().zip(&values).step_by(stride).filter_map(|(y, x)| y.map(|y| (*x, y))).collect();
-                let shown = if stride > 1 { format!(", every {stride}th run") } else { String::new() };
+                let pts: Vec<(f64, f64)> = metric
+                    .iter()
+                    .zip(&values)
+                    .enumerate()
+                    .filter(|(i, _)| stride == 1 || scatter_hash(*i as u64) % stride == 0)
+                    .filter_map(|(_, (y, x))| y.map(|y| (*x, y)))
+                    .collect();
+                let shown = if stride > 1 { format!(", 1 run in {stride}") } else { String::new() };
                 scatter.push(Panel {
                     title: format!("{key} vs {} (Spearman {:+.2}{shown})", inf.parameter, inf.spearman),
                     x_label: inf.parameter.clone(),

@@ -312,7 +312,7 @@ impl SweepSummary {
                     .iter()
                     .zip(&values)
                     .enumerate()
-                    .filter(|(i, _)| stride == 1 || scatter_hash(*i as u64) % stride == 0)
+                    .filter(|(i, _)| stride == 1 || scatter_hash(*i as u64).is_multiple_of(stride))
                     .filter_map(|(_, (y, x))| y.map(|y| (*x, y)))
                     .collect();
                 let shown = if stride > 1 { format!(", 1 run in {stride}") } else { String::new() };

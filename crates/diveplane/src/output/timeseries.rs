@@ -36,7 +36,9 @@ pub const COLUMNS: [&str; 29] = [
     "theta_err_rad",
 ];
 
-fn row(s: &Sample, target: f64) -> [f64; 29] {
+/// One sample's values in [`COLUMNS`] order, as `timeseries.csv` holds them (`target` is
+/// the target depth, for `depth_err_to_target_m`).
+pub fn row(s: &Sample, target: f64) -> [f64; 29] {
     [
         s.t,
         s.z,

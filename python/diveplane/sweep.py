@@ -1,0 +1,103 @@
+"""Sweeps from Python: :func:`sweep` runs a sweep file (or dict) with the library code of
+``diveplane sweep`` and returns its ``runs.parquet`` as a pyarrow Table; :func:`merge_shards`
+joins the tables of shards run elsewhere (e.g. as Dask tasks)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from . import _native
+from ._native import DiveplaneError
+
+
+def _shard(shard) -> tuple[int, int]:
+    if shard is None:
+        return 0, 1
+    if isinstance(shard, str):
+        k, sep, n = shard.partition("/")
+        try:
+            if not sep:
+                raise ValueError
+            return int(k), int(n)
+        except ValueError:
+            raise DiveplaneError(f"shard must be 'K/N' or (K, N), got {shard!r}") from None
+    try:
+        k, n = shard
+        return int(k), int(n)
+    except (TypeError, ValueError):
+        raise DiveplaneError(f"shard must be 'K/N' or (K, N), got {shard!r}") from None
+
+
+def sweep(
+    spec: str | os.PathLike | Mapping[str, Any],
+    *,
+    threads: int | None = None,
+    shard: str | tuple[int, int] | None = None,
+    out: str | os.PathLike | None = None,
+    resume: bool = False,
+    base_dir: str | os.PathLike | None = None,
+):
+    """Runs a Monte-Carlo / grid sweep and returns its rows as a pyarrow Table, the same
+    rows (and schema) as the ``runs.parquet`` of ``diveplane sweep``.
+
+    ``spec`` is a sweep file or a dict of its schema (its ``base`` scenario resolves against
+    ``base_dir``, default the current working directory). ``threads`` defaults to all
+    cores; ``shard=(K, N)`` or ``"K/N"`` runs only the ids with ``id % N == K``.
+
+    Without ``out`` the sweep runs in a temporary folder that is removed afterwards. With
+    ``out`` the folder keeps everything ``diveplane sweep --out`` writes (``runs.parquet``,
+    ``summary.json``, ``sweep.json``, ``parts/``); it must be new or empty unless ``resume``.
+
+    Ctrl-C (KeyboardInterrupt) stops the sweep after the batch in flight; with ``out`` every
+    finished batch stays there, and ``resume=True`` continues from them.
+    """
+    try:
+        import pyarrow.parquet as pq
+    except ImportError as e:
+        raise ImportError("sweep() needs pyarrow: pip install pyarrow") from e
+    k, n = _shard(shard)
+    with tempfile.TemporaryDirectory(prefix="diveplane-sweep-") as tmp:
+        if isinstance(spec, Mapping):
+            base = (Path(base_dir) if base_dir is not None else Path.cwd()).absolute()
+            spec_path = Path(tmp) / "sweep.toml"
+            spec_path.write_text(_native.sweep_dict_to_toml(dict(spec), base))
+            dict_name = str(base / "<dict>")
+        else:
+            spec_path, dict_name = Path(spec), None
+        out_dir = Path(out) if out is not None else Path(tmp) / "out"
+        try:
+            _native.sweep_into(spec_path, out_dir, threads, k, n, resume)
+        except DiveplaneError as e:
+            if dict_name is None:
+                raise
+            # Name the dict, not the temporary file it was written to.
+            raise DiveplaneError(str(e).replace(str(spec_path), dict_name)) from None
+        # read_table copies into memory, so the temporary folder can go.
+        return pq.read_table(out_dir / "runs.parquet")
+
+
+def merge_shards(tables: Iterable):
+    """Merges the tables of a sweep's shards into the single-process sweep's table: rows in
+    ``run_id`` order, every id from 0 to the total exactly once (else :class:`DiveplaneError`)."""
+    import numpy as np
+    import pyarrow as pa
+
+    tables = list(tables)
+    if not tables:
+        raise DiveplaneError("merge_shards needs at least one table")
+    schema = tables[0].schema
+    for i, t in enumerate(tables[1:], start=1):
+        if not t.schema.equals(schema):
+            raise DiveplaneError(f"shard table {i} has other columns than table 0: not the same sweep")
+    merged = pa.concat_tables(tables).sort_by("run_id").combine_chunks()
+    ids = merged.column("run_id").to_numpy()
+    expected = np.arange(len(ids), dtype=ids.dtype)
+    if not np.array_equal(ids, expected):
+        first = int(np.flatnonzero(ids != expected)[0])
+        raise DiveplaneError(
+            f"the shards do not hold every run id exactly once: position {first} holds id {int(ids[first])}"
+        )
+    return merged

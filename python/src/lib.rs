@@ -1,0 +1,459 @@
+//! `diveplane._native`: the Rust side of the Python package. It loads and validates
+//! scenarios and vehicles through the library's own loaders (so errors are the CLI's, naming
+//! file and field), runs them and sweeps with the GIL released, and hands results to the
+//! Python layer (`python/diveplane/`) as raw little-endian `f64` buffers and JSON text that
+//! the Python side turns into numpy arrays, dicts and pyarrow tables.
+
+use diveplane::analysis::analyze;
+use diveplane::config::{parse_toml, set_toml_path, ConfigError};
+use diveplane::output::{panels, timeseries};
+use diveplane::scenario::{FigureLayout, RunResult, Scenario, ScenarioFile};
+use diveplane::vehicle::{VehicleModel, VehicleParams};
+use diveplane_sweep::{Shard, SweepError, SweepOptions};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::Duration;
+
+create_exception!(
+    diveplane,
+    DiveplaneError,
+    PyValueError,
+    "A scenario, vehicle or sweep that cannot be used, or a run that failed; the message names the file (or the dict's base directory) and the field."
+);
+create_exception!(
+    diveplane,
+    SimulationError,
+    DiveplaneError,
+    "A run that stopped early (diverged, or a law could not be evaluated); the message gives the time and the state."
+);
+
+/// The file name that stands for a dict in messages, beside its base directory.
+const DICT_NAME: &str = "<dict>";
+
+fn config_error(e: ConfigError) -> PyErr {
+    DiveplaneError::new_err(e.to_string())
+}
+
+/// A Python value as TOML (`at` is its dotted key, for the error message).
+fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> Result<toml::Value, String> {
+    if obj.is_instance_of::<PyBool>() {
+        return obj.extract::<bool>().map(toml::Value::Boolean).map_err(|e| e.to_string());
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj.extract::<i64>().map(toml::Value::Integer).map_err(|e| format!("field `{at}`: {e}"));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return obj.extract::<f64>().map(toml::Value::Float).map_err(|e| e.to_string());
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(toml::Value::String(s.to_string()));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in d.iter() {
+            let key: String = k.extract().map_err(|_| format!("field `{at}`: keys must be strings, got {k:?}"))?;
+            let child = if at.is_empty() { key.clone() } else { format!("{at}.{key}") };
+            table.insert(key, to_toml(&v, &child)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = obj.try_iter().map_err(|e| e.to_string())?.flatten().collect();
+        let mut out = Vec::with_capacity(items.len());
+        for (i, v) in items.iter().enumerate() {
+            out.push(to_toml(v, &format!("{at}[{i}]"))?);
+        }
+        return Ok(toml::Value::Array(out));
+    }
+    if obj.hasattr("__fspath__").unwrap_or(false) {
+        let p: PathBuf = obj.extract().map_err(|e| format!("field `{at}`: {e}"))?;
+        return Ok(toml::Value::String(p.display().to_string()));
+    }
+    // numpy scalars and other number-likes: integers first, so 3 stays an integer.
+    let type_name = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    if type_name == "bool_" || type_name == "bool" {
+        if let Ok(b) = obj.extract::<bool>() {
+            return Ok(toml::Value::Boolean(b));
+        }
+    }
+    if obj.hasattr("__index__").unwrap_or(false) {
+        if let Ok(i) = obj.call_method0("__index__").and_then(|i| i.extract::<i64>()) {
+            return Ok(toml::Value::Integer(i));
+        }
+    }
+    if obj.hasattr("__float__").unwrap_or(false) {
+        if let Ok(f) = obj.call_method0("__float__").and_then(|f| f.extract::<f64>()) {
+            return Ok(toml::Value::Float(f));
+        }
+    }
+    let what = if obj.is_none() { "None (leave the key out instead)".to_string() } else { type_name };
+    Err(format!("field `{at}`: {what} is not a TOML value (use numbers, booleans, strings, lists and dicts)"))
+}
+
+/// A TOML value as a Python object.
+fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let list = PyList::empty(py);
+            for item in a {
+                list.append(from_toml(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(t) => {
+            let dict = PyDict::new(py);
+            for (k, item) in t {
+                dict.set_item(k, from_toml(py, item)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// A Python dict as a TOML document, with errors as [`DiveplaneError`] naming `file`.
+fn dict_to_toml(obj: &Bound<'_, PyAny>, file: &Path) -> PyResult<toml::Value> {
+    if !obj.is_instance_of::<PyDict>() {
+        return Err(DiveplaneError::new_err(format!("{}: expected a dict, got {}", file.display(), obj.get_type())));
+    }
+    to_toml(obj, "").map_err(|e| DiveplaneError::new_err(format!("{}: {e}", file.display())))
+}
+
+/// Deserialises a TOML document into a schema type, refusing unknown and missing fields
+/// as the file loaders do.
+fn from_document<T: serde::de::DeserializeOwned>(doc: &toml::Value, file: &Path) -> Result<T, ConfigError> {
+    T::deserialize(doc.clone()).map_err(|e: toml::de::Error| {
+        ConfigError::Parse { file: file.to_path_buf(), line: 0, message: one_line(e.message()) }
+    })
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A validated scenario with the document it was built from (the file's TOML, or a dict),
+/// so that overrides apply to the document and go through the same validation again.
+#[pyclass(module = "diveplane._native", frozen)]
+struct NativeScenario {
+    path: PathBuf,
+    from_file: bool,
+    doc: toml::Value,
+    scenario: Scenario,
+}
+
+impl NativeScenario {
+    fn build(py: Python<'_>, path: PathBuf, from_file: bool, doc: toml::Value) -> PyResult<Self> {
+        let file: ScenarioFile = from_document(&doc, &path).map_err(config_error)?;
+        // Building runs the governor's probe simulation: no need to hold the GIL.
+        let scenario = py.detach(|| Scenario::from_file(&path, file)).map_err(config_error)?;
+        Ok(Self { path, from_file, doc, scenario })
+    }
+}
+
+#[pymethods]
+impl NativeScenario {
+    /// Loads a scenario file exactly as `diveplane run` does.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let scenario = py.detach(|| Scenario::load(&path)).map_err(config_error)?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| DiveplaneError::new_err(format!("{}: cannot read file: {e}", path.display())))?;
+        let doc: toml::Value = parse_toml(&path, &text).map_err(config_error)?;
+        Ok(Self { path, from_file: true, doc, scenario })
+    }
+
+    /// Builds a scenario from a dict of the scenario file's schema; relative paths in it
+    /// (`vehicle`) resolve against `base_dir`.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, value: &Bound<'_, PyAny>, base_dir: PathBuf) -> PyResult<Self> {
+        let path = base_dir.join(DICT_NAME);
+        let doc = dict_to_toml(value, &path)?;
+        Self::build(py, path, false, doc)
+    }
+
+    /// A copy with `(dotted key, value)` overrides applied to the document, as
+    /// `diveplane run --set` applies them (a key the schema does not have is refused).
+    fn with_overrides(&self, py: Python<'_>, overrides: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
+        let mut doc = self.doc.clone();
+        for (key, value) in &overrides {
+            let v = to_toml(value, key).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", self.path.display())))?;
+            set_toml_path(&mut doc, key, v, true).map_err(|e| config_error(ConfigError::invalid(&self.path, key, e)))?;
+        }
+        let file: ScenarioFile = from_document(&doc, &self.path).map_err(|e| {
+            let keys: Vec<&str> = overrides.iter().map(|(k, _)| k.as_str()).collect();
+            DiveplaneError::new_err(format!("{e} (after overriding {})", keys.join(", ")))
+        })?;
+        let scenario = py.detach(|| Scenario::from_file(&self.path, file)).map_err(config_error)?;
+        Ok(Self { path: self.path.clone(), from_file: self.from_file, doc, scenario })
+    }
+
+    /// The document as a dict (the file's keys as written, plus any overrides).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        from_toml(py, &self.doc)
+    }
+
+    /// The document as TOML text.
+    fn to_toml(&self) -> PyResult<String> {
+        toml::to_string(&self.doc).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// The scenario file, or `None` for a dict.
+    #[getter]
+    fn path(&self) -> Option<PathBuf> {
+        self.from_file.then(|| self.path.clone())
+    }
+
+    /// The folder relative paths resolve against.
+    #[getter]
+    fn base_dir(&self) -> PathBuf {
+        self.path.parent().map(Path::to_path_buf).unwrap_or_default()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.scenario.file.name.clone()
+    }
+
+    #[getter]
+    fn target_depth_m(&self) -> f64 {
+        self.scenario.target_depth()
+    }
+
+    /// The figure layout the scenario asks for (`fig3` ... `combined`).
+    #[getter]
+    fn figure_layout(&self) -> String {
+        layout_name(self.scenario.file.figure.layout)
+    }
+
+    /// Simulates the scenario with the GIL released.
+    fn run(&self, py: Python<'_>) -> PyResult<NativeRun> {
+        let scenario = &self.scenario;
+        let result = py.detach(|| scenario.run()).map_err(|f| {
+            SimulationError::new_err(format!("{}: the run stopped early: {}", self.path.display(), f.error))
+        })?;
+        Ok(NativeRun { target: scenario.target_depth(), layout: scenario.file.figure.layout, result })
+    }
+
+    fn __repr__(&self) -> String {
+        let source = if self.from_file { self.path.display().to_string() } else { format!("dict, base_dir {}", self.base_dir().display()) };
+        format!("Scenario({:?} from {source})", self.scenario.file.name)
+    }
+}
+
+fn layout_name(layout: FigureLayout) -> String {
+    serde_json::to_value(layout).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+}
+
+fn f64_bytes<'py>(py: Python<'py>, values: impl Iterator<Item = f64>) -> Bound<'py, PyBytes> {
+    let bytes: Vec<u8> = values.flat_map(f64::to_le_bytes).collect();
+    PyBytes::new(py, &bytes)
+}
+
+/// One finished run.
+#[pyclass(module = "diveplane._native", frozen)]
+struct NativeRun {
+    result: RunResult,
+    target: f64,
+    layout: FigureLayout,
+}
+
+#[pymethods]
+impl NativeRun {
+    /// The `timeseries.csv` columns: (names, samples, one buffer of little-endian f64
+    /// holding column after column).
+    fn columns<'py>(&self, py: Python<'py>) -> (Vec<&'static str>, usize, Bound<'py, PyBytes>) {
+        let rows: Vec<[f64; 29]> = self.result.samples.iter().map(|s| timeseries::row(s, self.target)).collect();
+        let n = timeseries::COLUMNS.len();
+        let data = f64_bytes(py, (0..n).flat_map(|c| rows.iter().map(move |r| r[c])));
+        (timeseries::COLUMNS.to_vec(), rows.len(), data)
+    }
+
+    /// `summary.json` as written by `diveplane run` (no overrides key).
+    fn summary_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.result.summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// `timeseries.csv` as `diveplane run` writes it.
+    fn timeseries_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = timeseries::to_csv(&self.result.samples, self.target)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// The figure's panels as the CLI draws them: a list of dicts with title, x_label,
+    /// y_label and series (label, markers, x and y as f64 buffers).
+    fn panels<'py>(&self, py: Python<'py>, layout: Option<&str>) -> PyResult<Bound<'py, PyList>> {
+        let layout = match layout {
+            None => self.layout,
+            Some(name) => serde_json::from_value(serde_json::Value::String(name.to_string())).map_err(|_| {
+                DiveplaneError::new_err(format!(
+                    "unknown figure layout {name:?}: use fig3, fig4, fig5, fig6 or combined"
+                ))
+            })?,
+        };
+        let out = PyList::empty(py);
+        for p in panels::panels(layout, &self.result.samples, &self.result.cycles) {
+            let d = PyDict::new(py);
+            d.set_item("title", &p.title)?;
+            d.set_item("x_label", &p.x_label)?;
+            d.set_item("y_label", &p.y_label)?;
+            let series = PyList::empty(py);
+            for s in &p.series {
+                let sd = PyDict::new(py);
+                sd.set_item("label", &s.label)?;
+                sd.set_item("markers", s.markers)?;
+                sd.set_item("x", f64_bytes(py, s.points.iter().map(|p| p.0)))?;
+                sd.set_item("y", f64_bytes(py, s.points.iter().map(|p| p.1)))?;
+                series.append(sd)?;
+            }
+            d.set_item("series", series)?;
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+
+    /// The scenario's figure layout.
+    #[getter]
+    fn figure_layout(&self) -> String {
+        layout_name(self.layout)
+    }
+}
+
+/// The linear analysis of a vehicle file (a path) or of a dict of the vehicle schema
+/// (relative paths in it resolve against `base_dir`), as the JSON of `diveplane analyze --json`.
+#[pyfunction]
+#[pyo3(signature = (vehicle, base_dir))]
+fn analyze_json(py: Python<'_>, vehicle: &Bound<'_, PyAny>, base_dir: PathBuf) -> PyResult<String> {
+    let (params, path) = if vehicle.is_instance_of::<PyDict>() {
+        let path = base_dir.join(DICT_NAME);
+        let doc = dict_to_toml(vehicle, &path)?;
+        let params: VehicleParams = from_document(&doc, &path).map_err(config_error)?;
+        params.validate(&path).map_err(config_error)?;
+        (params, path)
+    } else {
+        let path: PathBuf = vehicle.extract().map_err(|_| {
+            DiveplaneError::new_err(format!("a vehicle is a path or a dict, got {}", vehicle.get_type()))
+        })?;
+        let path = if path.is_absolute() { path } else { base_dir.join(path) };
+        (py.detach(|| VehicleParams::load(&path)).map_err(config_error)?, path)
+    };
+    let analysis = analyze(&VehicleModel::new(&params))
+        .map_err(|e| config_error(ConfigError::invalid(&path, "hydrodynamics", e.to_string())))?;
+    serde_json::to_string(&analysis).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// A sweep dict as sweep-file TOML text, its `base` made absolute against `base_dir` so
+/// that the text can be run from any folder.
+#[pyfunction]
+fn sweep_dict_to_toml(value: &Bound<'_, PyAny>, base_dir: PathBuf) -> PyResult<String> {
+    let path = base_dir.join(DICT_NAME);
+    let mut doc = dict_to_toml(value, &path)?;
+    if let Some(toml::Value::String(base)) = doc.get_mut("base") {
+        let resolved = base_dir.join(&*base);
+        *base = resolved.display().to_string();
+    }
+    toml::to_string(&doc).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", path.display())))
+}
+
+/// How often a running sweep looks for Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Runs a sweep file into `out` with the library code `diveplane sweep` uses, with the GIL
+/// released; returns its `summary.json` text. On Ctrl-C (a pending KeyboardInterrupt) the
+/// sweep stops after the batch in flight, keeping every finished batch in `out` for
+/// `resume`, and the KeyboardInterrupt is raised.
+#[pyfunction]
+#[pyo3(signature = (spec, out, threads, shard_index, shard_count, resume))]
+fn sweep_into(
+    py: Python<'_>,
+    spec: PathBuf,
+    out: PathBuf,
+    threads: Option<usize>,
+    shard_index: u64,
+    shard_count: u64,
+    resume: bool,
+) -> PyResult<String> {
+    if let Some(n) = threads.filter(|&n| n == 0 || n > 1024) {
+        return Err(DiveplaneError::new_err(format!("threads must be between 1 and 1024, got {n}")));
+    }
+    if shard_count == 0 || shard_index >= shard_count {
+        return Err(DiveplaneError::new_err(format!(
+            "shard must be (K, N) with 0 <= K < N, got ({shard_index}, {shard_count})"
+        )));
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let opts = SweepOptions {
+        out,
+        threads,
+        shard: Shard { index: shard_index, count: shard_count },
+        resume,
+        csv: false,
+        progress: None,
+        stop: Some(stop.clone()),
+        stop_after_batches: None,
+    };
+    let (done_tx, done_rx) = mpsc::channel();
+    let worker = std::thread::Builder::new()
+        .name("diveplane-sweep".into())
+        .spawn(move || {
+            let result = diveplane_sweep::run(&spec, &opts);
+            // The receiver only goes away if this function has already returned.
+            let _ = done_tx.send(result);
+        })
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the sweep thread: {e}")))?;
+    // A Receiver is not Sync, so each wait takes it and hands it back.
+    let mut done_rx = done_rx;
+    let result = loop {
+        let (rx, waited) = py.detach(move || {
+            let waited = done_rx.recv_timeout(SIGNAL_POLL);
+            (done_rx, waited)
+        });
+        done_rx = rx;
+        match waited {
+            Ok(result) => break result,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    stop.store(true, Ordering::SeqCst);
+                    // Let the batch in flight finish and be written, then re-raise.
+                    let _ = py.detach(|| worker.join());
+                    return Err(interrupt);
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err("the sweep thread ended without a result (it panicked)"));
+            }
+        }
+    };
+    let _ = py.detach(|| worker.join());
+    let summary = result.map_err(sweep_error)?;
+    serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+fn sweep_error(e: SweepError) -> PyErr {
+    DiveplaneError::new_err(e.to_string())
+}
+
+/// The native module; `diveplane/__init__.py` wraps it.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("DiveplaneError", py.get_type::<DiveplaneError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("TIMESERIES_COLUMNS", timeseries::COLUMNS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<NativeScenario>()?;
+    m.add_class::<NativeRun>()?;
+    m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_dict_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_into, m)?)?;
+    Ok(())
+}

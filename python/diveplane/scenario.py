@@ -40,7 +40,8 @@ class Scenario:
         ``base_dir`` (default: the current working directory); error messages name the
         dict as ``<base_dir>/<dict>`` and the field."""
         base = Path(base_dir) if base_dir is not None else Path.cwd()
-        return cls(_native.NativeScenario.from_dict(dict(d), base.absolute()))
+        d = dict(d) if isinstance(d, Mapping) else d
+        return cls(_native.NativeScenario.from_dict(d, base.absolute()))
 
     @classmethod
     def from_toml(cls, text: str, base_dir: str | os.PathLike | None = None) -> "Scenario":

@@ -129,11 +129,47 @@ fn dict_to_toml(obj: &Bound<'_, PyAny>, file: &Path) -> PyResult<toml::Value> {
 }
 
 /// Deserialises a TOML document into a schema type, refusing unknown and missing fields
-/// as the file loaders do.
+/// as the file loaders do. The document goes through TOML text so that the parser's span
+/// locates the problem; the error names the dotted field (`controller.k1`), since a dict
+/// has no line numbers.
 fn from_document<T: serde::de::DeserializeOwned>(doc: &toml::Value, file: &Path) -> Result<T, ConfigError> {
-    T::deserialize(doc.clone()).map_err(|e: toml::de::Error| {
-        ConfigError::Parse { file: file.to_path_buf(), line: 0, message: one_line(e.message()) }
+    let text = toml::to_string(doc).map_err(|e| ConfigError::invalid(file, "(document)", one_line(&e.to_string())))?;
+    toml::from_str(&text).map_err(|e: toml::de::Error| {
+        // The top-level table spans its keys up to the first table header.
+        let root_end = if text.starts_with('[') { 0 } else { text.find("\n[").unwrap_or(text.len()) };
+        let top_level = |span: &std::ops::Range<usize>| {
+            span.start == 0 && if root_end == 0 { span.end == 0 } else { span.end + 2 >= root_end }
+        };
+        let field = match e.span() {
+            Some(span) if !top_level(&span) => field_at(&text, span.start),
+            _ => "(top level)".to_string(),
+        };
+        ConfigError::invalid(file, field, one_line(e.message()))
     })
+}
+
+/// The dotted field at byte `at` of TOML text written by `toml::to_string`: the table
+/// header above it, and the key of its line if it has one.
+fn field_at(text: &str, at: usize) -> String {
+    let before = &text[..at.min(text.len())];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let header = |l: &str| {
+        let l = l.trim();
+        l.starts_with('[').then(|| l.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+    };
+    let table = if let Some(h) = header(line) {
+        return h;
+    } else {
+        before[..line_start].lines().rev().find_map(header).unwrap_or_default()
+    };
+    let key = line.split_once('=').map(|(k, _)| k.trim().trim_matches('"').to_string()).unwrap_or_default();
+    match (table.is_empty(), key.is_empty()) {
+        (true, true) => "(top level)".to_string(),
+        (true, false) => key,
+        (false, true) => table,
+        (false, false) => format!("{table}.{key}"),
+    }
 }
 
 fn one_line(s: &str) -> String {

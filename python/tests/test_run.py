@@ -1,0 +1,144 @@
+"""Single runs from Python against ``diveplane run``: the same summary.json values and the
+same timeseries.csv, bit for bit, and the numpy columns equal to the CSV's numbers."""
+
+import io
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import diveplane
+
+SCENARIOS = [
+    "scenarios/paper/fig3_nominal.toml",
+    "scenarios/paper/fig6_waves.toml",
+    "scenarios/combined/pitch_setpoint.toml",
+    "scenarios/comparison/lqi.toml",
+]
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_run_equals_cli_run(repo, cli_run, name):
+    summary, csv = cli_run(repo / name)
+    result = diveplane.run(diveplane.load_scenario(repo / name))
+    assert result.summary == summary
+    assert result.timeseries_csv() == csv
+    # The CSV's floats are shortest round-trip text, so parsing them gives the same bits.
+    table = np.loadtxt(io.BytesIO(csv), delimiter=",", skiprows=1, ndmin=2)
+    header = csv.split(b"\n", 1)[0].decode().split(",")
+    assert header == list(result.columns) == list(diveplane.TIMESERIES_COLUMNS)
+    for i, column in enumerate(header):
+        np.testing.assert_array_equal(result[column], table[:, i], err_msg=column)
+
+
+def test_overrides_equal_cli_set(repo, cli_run):
+    path = repo / "scenarios/paper/fig3_nominal.toml"
+    summary, csv = cli_run(path, "controller.k1=2", "command.lambda_c=0.6")
+    assert summary.pop("overrides") == {"controller.k1": "2", "command.lambda_c": "0.6"}
+    s = diveplane.load_scenario(path).with_({"controller.k1": 2, "command.lambda_c": 0.6})
+    result = s.run()
+    assert result.summary == summary
+    assert result.timeseries_csv() == csv
+    # The keyword form is the same override.
+    kw = diveplane.load_scenario(path).with_(controller__k1=2, command__lambda_c=0.6)
+    assert kw.run().summary == summary
+    # A changed gain changes the run (the override is not ignored).
+    assert summary != diveplane.run(path).summary
+
+
+def test_with_returns_a_copy_and_leaves_the_original(repo):
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_nominal.toml")
+    t = s.with_({"controller.switching": {"kind": "sign"}})
+    assert s.to_dict()["controller"]["switching"] == {"kind": "saturation", "epsilon": 0.01}
+    assert t.to_dict()["controller"]["switching"] == {"kind": "sign"}
+    assert s.with_() is s
+
+
+def test_from_dict_and_from_toml_equal_the_file(repo):
+    path = repo / "scenarios/paper/fig3_nominal.toml"
+    from_file = diveplane.load_scenario(path)
+    d = from_file.to_dict()
+    assert d["vehicle"] == "../../vehicles/paper.toml"
+    from_dict = diveplane.Scenario.from_dict(d, base_dir=path.parent)
+    from_text = diveplane.Scenario.from_toml(path.read_text(), base_dir=path.parent)
+    assert from_dict.path is None and from_dict.base_dir == path.parent
+    expected = from_file.run()
+    for s in (from_dict, from_text):
+        r = s.run()
+        assert r.summary == expected.summary
+        assert r.timeseries_csv() == expected.timeseries_csv()
+
+
+def test_runs_are_deterministic(repo):
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig6_waves.toml")
+    a, b = s.run(), s.run()
+    for name in a.columns:
+        assert a[name].tobytes() == b[name].tobytes()
+
+
+def test_result_arrays_and_pandas(repo):
+    r = diveplane.run(repo / "scenarios/paper/fig3_nominal.toml")
+    assert len(r) == 4001 and r.time[0] == 0.0 and r.time[-1] == 40.0
+    assert r["z_m"].dtype == np.float64 and not r["z_m"].flags.writeable
+    np.testing.assert_array_equal(r["delta_mm"], r["delta_m"] * 1e3)
+    df = r.to_pandas()
+    assert list(df.columns) == list(diveplane.TIMESERIES_COLUMNS)
+    np.testing.assert_array_equal(df["z_m"].to_numpy(), r["z_m"])
+    with pytest.raises(KeyError, match="no column 'depth'"):
+        r["depth"]
+
+
+def test_plot_draws_the_paper_layout(repo, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    r = diveplane.run(repo / "scenarios/paper/fig3_nominal.toml")
+    fig = r.plot()
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    titles = [p["title"] for p in r.panels()]
+    assert [ax.get_title() for ax in axes] == titles
+    assert titles[0].startswith("(a)") and len(titles) == 4
+    # Panel (a) holds z_a, z and y_r, with the run's depth as its second line.
+    np.testing.assert_array_equal(axes[0].lines[1].get_ydata(), r["z_m"])
+    fig.savefig(tmp_path / "fig3.png")
+    assert (tmp_path / "fig3.png").stat().st_size > 10_000
+    fig4 = r.plot(layout="fig4")
+    assert len([ax for ax in fig4.axes if ax.get_visible()]) == 2
+    with pytest.raises(diveplane.DiveplaneError, match="unknown figure layout"):
+        r.plot(layout="fig9")
+
+
+def test_run_releases_the_gil(repo):
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_slow.toml")
+    ticks = 0
+    running = threading.Event()
+    done = threading.Event()
+
+    def count():
+        nonlocal ticks
+        running.set()
+        while not done.is_set():
+            ticks += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    running.wait()
+    start = ticks
+    t0 = time.perf_counter()
+    s.run()
+    elapsed = time.perf_counter() - t0
+    during = ticks - start
+    done.set()
+    t.join()
+    # With the GIL held for the whole run the counter could not move; released, it
+    # counts throughout (hundreds of thousands of ticks per second).
+    assert elapsed > 0.01
+    assert during > 1000, (during, elapsed)
+
+
+def test_a_diverging_run_raises_simulation_error(repo):
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_nominal.toml").with_({"command.lambda_c": 20.0})
+    with pytest.raises(diveplane.SimulationError, match=r"diverged at t = .* theta_m"):
+        s.run()
+    assert issubclass(diveplane.SimulationError, diveplane.DiveplaneError)

@@ -221,8 +221,10 @@ impl NativeScenario {
     fn with_overrides(&self, py: Python<'_>, overrides: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
         let mut doc = self.doc.clone();
         for (key, value) in &overrides {
-            let v = to_toml(value, key).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", self.path.display())))?;
-            set_toml_path(&mut doc, key, v, true).map_err(|e| config_error(ConfigError::invalid(&self.path, key, e)))?;
+            let v =
+                to_toml(value, key).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", self.path.display())))?;
+            set_toml_path(&mut doc, key, v, true)
+                .map_err(|e| config_error(ConfigError::invalid(&self.path, key, e)))?;
         }
         let file: ScenarioFile = from_document(&doc, &self.path).map_err(|e| {
             let keys: Vec<&str> = overrides.iter().map(|(k, _)| k.as_str()).collect();
@@ -280,7 +282,11 @@ impl NativeScenario {
     }
 
     fn __repr__(&self) -> String {
-        let source = if self.from_file { self.path.display().to_string() } else { format!("dict, base_dir {}", self.base_dir().display()) };
+        let source = if self.from_file {
+            self.path.display().to_string()
+        } else {
+            format!("dict, base_dir {}", self.base_dir().display())
+        };
         format!("Scenario({:?} from {source})", self.scenario.file.name)
     }
 }
@@ -290,7 +296,10 @@ fn layout_name(layout: FigureLayout) -> String {
 }
 
 fn f64_bytes<'py>(py: Python<'py>, values: impl Iterator<Item = f64>) -> Bound<'py, PyBytes> {
-    let bytes: Vec<u8> = values.flat_map(f64::to_le_bytes).collect();
+    let mut bytes = Vec::with_capacity(values.size_hint().0 * 8);
+    for v in values {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
     PyBytes::new(py, &bytes)
 }
 
@@ -306,11 +315,21 @@ struct NativeRun {
 impl NativeRun {
     /// The `timeseries.csv` columns: (names, samples, one buffer of little-endian f64
     /// holding column after column).
-    fn columns<'py>(&self, py: Python<'py>) -> (Vec<&'static str>, usize, Bound<'py, PyBytes>) {
-        let rows: Vec<[f64; 29]> = self.result.samples.iter().map(|s| timeseries::row(s, self.target)).collect();
-        let n = timeseries::COLUMNS.len();
-        let data = f64_bytes(py, (0..n).flat_map(|c| rows.iter().map(move |r| r[c])));
-        (timeseries::COLUMNS.to_vec(), rows.len(), data)
+    fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
+        let n = self.result.samples.len();
+        let width = timeseries::COLUMNS.len();
+        // Column-major, written straight into the bytes object, so that each numpy column
+        // is a contiguous slice of one buffer.
+        let data = PyBytes::new_with(py, n * width * 8, |bytes| {
+            for (i, s) in self.result.samples.iter().enumerate() {
+                for (c, v) in timeseries::row(s, self.target).iter().enumerate() {
+                    let at = (c * n + i) * 8;
+                    bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
+                }
+            }
+            Ok(())
+        })?;
+        Ok((timeseries::COLUMNS.to_vec(), n, data))
     }
 
     /// `summary.json` as written by `diveplane run` (no overrides key).

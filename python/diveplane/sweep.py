@@ -79,9 +79,10 @@ def sweep(
         return pq.read_table(out_dir / "runs.parquet")
 
 
-def merge_shards(tables: Iterable):
+def merge_shards(tables: Iterable, total: int | None = None):
     """Merges the tables of a sweep's shards into the single-process sweep's table: rows in
-    ``run_id`` order, every id from 0 to the total exactly once (else :class:`DiveplaneError`)."""
+    ``run_id`` order, every id from 0 exactly once (else :class:`DiveplaneError`). Give the
+    sweep's ``total`` runs to also catch a missing last shard, which the rows alone cannot show."""
     import numpy as np
     import pyarrow as pa
 
@@ -94,6 +95,8 @@ def merge_shards(tables: Iterable):
             raise DiveplaneError(f"shard table {i} has other columns than table 0: not the same sweep")
     merged = pa.concat_tables(tables).sort_by("run_id").combine_chunks()
     ids = merged.column("run_id").to_numpy()
+    if total is not None and len(ids) != total:
+        raise DiveplaneError(f"the shards hold {len(ids)} runs, not the sweep's {total}: a shard is missing or repeated")
     expected = np.arange(len(ids), dtype=ids.dtype)
     if not np.array_equal(ids, expected):
         first = int(np.flatnonzero(ids != expected)[0])

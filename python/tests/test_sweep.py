@@ -32,6 +32,9 @@ def test_shards_merge_to_the_whole(repo, cli_bench_1000):
     assert [p.num_rows for p in parts] == [667, 667, 666]
     assert all(all(i % 3 == k for i in p.column("run_id").to_pylist()) for k, p in enumerate(parts))
     assert diveplane.merge_shards(parts).equals(cli)
+    assert diveplane.merge_shards(parts[::-1], total=2000).equals(cli)
+    with pytest.raises(diveplane.DiveplaneError, match="not the sweep's 2000"):
+        diveplane.merge_shards(parts[:2], total=2000)
     with pytest.raises(diveplane.DiveplaneError, match="every run id exactly once"):
         diveplane.merge_shards(parts[:2])
     with pytest.raises(diveplane.DiveplaneError, match="every run id exactly once"):

@@ -92,3 +92,26 @@ def test_ctrl_c_stops_the_sweep_and_resume_finishes_it(repo, cli_bench_1000, tmp
     assert stopped_after < 30
     resumed = diveplane.sweep(path, threads=2, out=out, resume=True)
     assert resumed.equals(pq.read_table(cli_bench_1000 / "runs.parquet"))
+
+
+def test_sweep_releases_the_gil(repo):
+    path = repo / "sweeps/bench_1000.toml"
+    d = tomllib.loads(path.read_text())
+    d["samples"] = 100
+    ticks = 0
+    done = threading.Event()
+
+    def count():
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = ticks
+    diveplane.sweep(d, base_dir=path.parent, threads=1)
+    during = ticks - start
+    done.set()
+    t.join()
+    # The calling thread waits with the GIL released, so this thread counts meanwhile.
+    assert during > 1000, during

@@ -633,6 +633,14 @@ fn pitch_model_json(vehicle: &Path, o: &PitchOptions) -> Result<serde_json::Valu
         bail!("--st-star must be positive, got {}", o.st_star);
     }
     let params = VehicleParams::load(vehicle)?;
+    let theta_m_deg = params.limits.theta_max.value.to_degrees();
+    if !(o.theta_star_deg.abs() < theta_m_deg) {
+        bail!(
+            "--theta-star-deg {} is outside the plausible range (-{theta_m_deg:.1}, {theta_m_deg:.1}) deg (limits.theta_max of {})",
+            diveplane::config::number(o.theta_star_deg),
+            vehicle.display()
+        );
+    }
     let model = VehicleModel::new(&params);
     let settings = FoilSettings {
         frequency_hz: o.frequency_hz,
@@ -1080,7 +1088,25 @@ fn cmd_calibrate(path: &Path, target_mm: f64, overrides: &[(String, String)]) ->
         );
     };
     let peak_mm = result.summary.max_camber_mm;
+    if !(peak_mm > 0.0 && peak_mm.is_finite()) {
+        bail!("{}: the run's peak camber is {peak_mm} mm; there is nothing to scale", path.display());
+    }
     let calibrated = current * target_mm / peak_mm;
+    // The answer must be a camber_ref the vehicle file would accept.
+    let (_, low, high, _) = diveplane::vehicle::PLAUSIBLE
+        .iter()
+        .find(|(name, ..)| *name == "camber.camber_ref")
+        .copied()
+        .unwrap_or(("", f64::MIN_POSITIVE, f64::MAX, ""));
+    if !(low..=high).contains(&calibrated) {
+        bail!(
+            "--target-camber-mm {}: needs camber_ref = {} m, outside the plausible range [{}, {}] m (peak camber now {peak_mm:.6} mm)",
+            diveplane::config::number(target_mm),
+            diveplane::config::number(calibrated),
+            diveplane::config::number(low),
+            diveplane::config::number(high)
+        );
+    }
     outln!("peak camber with camber_ref = {current} m: {peak_mm:.6} mm");
     outln!("camber_ref for a {target_mm} mm peak: {calibrated:.6} m");
     outln!("implied Z_delta = {:.6} N per m of camber", scenario.plant_model().z_delta * current / calibrated);

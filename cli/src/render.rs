@@ -108,10 +108,14 @@ fn vertical_edge(s: &Series, x0: f64, x1: f64) -> bool {
     !s.markers && s.points.windows(2).any(|w| w[0].0 == w[1].0 && (w[0].0 == x0 || w[0].0 == x1) && w[0].1 != w[1].1)
 }
 
+/// The largest coordinate that sets an axis: plotters' tick search does not end on a
+/// range near f64's limits, and such a point is off any readable scale anyway (it is clipped).
+const PLOT_LIMIT: f64 = 1e15;
+
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for &(x, y) in panel.series.iter().flat_map(|s| &s.points) {
-        if x.is_finite() && y.is_finite() {
+        if x.abs() <= PLOT_LIMIT && y.abs() <= PLOT_LIMIT {
             x0 = x0.min(x);
             x1 = x1.max(x);
             y0 = y0.min(y);

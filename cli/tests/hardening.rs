@@ -54,7 +54,10 @@ fn unbounded_work_is_refused_up_front() {
     let (f3, cb, o) = (fig3.to_str().unwrap(), combined.to_str().unwrap(), out.to_str().unwrap());
     clean_error(&["run", f3, "--out", o, "--set", "simulation.sample_s=1e-9"], &["simulation.sample_s", "limit"]);
     clean_error(&["run", f3, "--out", o, "--set", "simulation.step_s=1e-12"], &["simulation.step_s", "limit"]);
-    clean_error(&["run", cb, "--out", o, "--set", "foils.frequency_hz=1e9"], &["foils.frequency_hz", "limit"]);
+    clean_error(
+        &["run", cb, "--out", o, "--set", "foils.frequency_hz=1e9"],
+        &["foils.frequency_hz", "1e9", "plausible range"],
+    );
     let sweep = common::root().join("sweeps/bench_1000.toml");
     clean_error(&["sweep", sweep.to_str().unwrap(), "--out", o, "--threads", "18446744073709551615"], &["--threads"]);
     let huge = dir.path().join("huge.toml");

@@ -66,20 +66,55 @@ pub fn load_referenced<T>(
     load: impl FnOnce(&Path) -> Result<T, ConfigError>,
 ) -> Result<T, ConfigError> {
     let target = resolve_beside(file, named);
-    if target.is_dir() {
-        let io = ConfigError::Io { file: target.clone(), message: "is a directory, not a file".into() };
-        return Err(ConfigError::Referenced {
-            file: file.to_path_buf(),
-            field: field.into(),
-            target,
-            cause: Box::new(io),
-        });
+    let refused = |message: String| ConfigError::Referenced {
+        file: file.to_path_buf(),
+        field: field.into(),
+        target: target.clone(),
+        cause: Box::new(ConfigError::Io { file: target.clone(), message }),
+    };
+    if let Some(problem) = not_a_regular_file(&target) {
+        return Err(refused(problem));
+    }
+    // A file naming itself would be read as the other kind of file, with a confusing error.
+    if let (Ok(a), Ok(b)) = (file.canonicalize(), target.canonicalize()) {
+        if a == b {
+            return Err(refused("is the referring file itself".into()));
+        }
     }
     load(&target).map_err(|e| match e {
         // Errors inside the named file already say where they are.
         e @ (ConfigError::Parse { .. } | ConfigError::Invalid { .. } | ConfigError::Referenced { .. }) => e,
         e => ConfigError::Referenced { file: file.to_path_buf(), field: field.into(), target, cause: Box::new(e) },
     })
+}
+
+/// A number for an error message: as written for ordinary magnitudes, in scientific
+/// notation for the extreme ones (so 1e300 is not printed as 301 digits).
+pub fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The largest input file read (bytes): the project's files are a few kB; a table of
+/// 1,000 stations or foil rows is well under 1 MB.
+pub const MAX_INPUT_BYTES: u64 = 16 << 20;
+
+/// Why `path` cannot be an input file (a directory, a device such as `/dev/null`, a FIFO,
+/// or too large), or `None` if it is a regular file (a missing file is left to the reader).
+pub fn not_a_regular_file(path: &Path) -> Option<String> {
+    let meta = std::fs::metadata(path).ok()?;
+    if meta.is_dir() {
+        Some("is a directory, not a file".into())
+    } else if !meta.is_file() {
+        Some("is not a regular file (a device, FIFO or socket)".into())
+    } else if meta.len() > MAX_INPUT_BYTES {
+        Some(format!("is {} bytes, above the limit of {MAX_INPUT_BYTES} for an input file", meta.len()))
+    } else {
+        None
+    }
 }
 
 impl ConfigError {
@@ -91,6 +126,9 @@ impl ConfigError {
 
 /// Reads and deserialises a TOML file.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
+    if let Some(message) = not_a_regular_file(path) {
+        return Err(ConfigError::Io { file: path.to_path_buf(), message });
+    }
     let text = std::fs::read_to_string(path)
         .map_err(|e| ConfigError::Io { file: path.to_path_buf(), message: e.to_string() })?;
     parse_toml(path, &text)

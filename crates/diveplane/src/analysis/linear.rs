@@ -32,6 +32,18 @@ pub enum AnalysisError {
         /// The zeros found, formatted.
         zeros: String,
     },
+    /// A or b holds a value that is not finite or beyond [`MAX_ENTRY`].
+    #[error("the linear model holds {value:e}, beyond the limit of {MAX_ENTRY:e} (the vehicle's scales or coefficients are implausible)")]
+    Implausible {
+        /// The offending entry.
+        value: f64,
+    },
+    /// An iterative decomposition did not converge within [`MAX_ITERATIONS`].
+    #[error("the {what} of the linear model did not converge in {MAX_ITERATIONS} iterations")]
+    NotConverged {
+        /// Which decomposition.
+        what: &'static str,
+    },
     /// mu1 is an eigenvalue of A, so (I - A/mu1) is singular.
     #[error("I - A/mu1 is singular: mu1 = {mu1} is also a pole")]
     SingularCTilde {
@@ -113,10 +125,21 @@ fn format_roots(r: &[Complex<f64>]) -> String {
     format!("[{}]", v.join(", "))
 }
 
+/// The largest entry of A or b accepted (SI, 1/s and 1/s^2 scales): far beyond any
+/// vehicle within the plausible ranges, and far from overflow in A^4 (Cayley-Hamilton).
+pub const MAX_ENTRY: f64 = 1e12;
+
+/// Iterations allowed to the SVD and the Schur decomposition of a 4x4 matrix; they
+/// converge in tens, so this only stops a pathological input spinning forever.
+pub const MAX_ITERATIONS: usize = 10_000;
+
 /// Runs the linear analysis of Eq. (40)-(43) on the design model.
 pub fn analyze(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
     let (a, bfull) = model.linear_design();
     let b: Vector4<f64> = bfull.column(0).into_owned();
+    if let Some(&value) = a.iter().chain(b.iter()).find(|v| !(v.abs() <= MAX_ENTRY)) {
+        return Err(AnalysisError::Implausible { value });
+    }
     let mut ctrb = Matrix4::zeros();
     let mut col = b;
     for k in 0..4 {
@@ -124,15 +147,24 @@ pub fn analyze(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
         ctrb.set_column(k, &if n > 0.0 { col / n } else { col });
         col = a * col;
     }
-    let sv = ctrb.singular_values();
+    // The same SVD as `singular_values()`, with an iteration cap.
+    let sv = ctrb
+        .try_svd(false, false, f64::EPSILON, MAX_ITERATIONS)
+        .ok_or(AnalysisError::NotConverged { what: "SVD" })?
+        .singular_values;
     let ratio = sv.min() / sv.max().max(f64::MIN_POSITIVE);
     if !(ratio > 1e-10) {
         return Err(AnalysisError::NotControllable { ratio });
     }
     let c = Vector4::from_fn(|i, _| if i == idx::Z { 1.0 } else { 0.0 });
     let (numerator, denominator) = poly::transfer_function(&a, &b, &c);
-    let zeros = poly::roots(&numerator);
-    let mut poles: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+    let zeros = poly::try_roots(&numerator, MAX_ITERATIONS).ok_or(AnalysisError::NotConverged { what: "zeros" })?;
+    let mut poles: Vec<Complex<f64>> = nalgebra::Schur::try_new(a, f64::EPSILON, MAX_ITERATIONS)
+        .ok_or(AnalysisError::NotConverged { what: "poles" })?
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .collect();
     poles.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
     let tol = 1e-9;
     let rhp: Vec<f64> = zeros.iter().filter(|z| z.im.abs() < tol && z.re > 0.0).map(|z| z.re).collect();

@@ -260,6 +260,20 @@ pub struct FoilPair {
     a_max: f64,
 }
 
+/// The slowest flapping accepted (Hz): the discrete pitch model (Eq. 21-38) needs the
+/// flap period well inside a run, and `exp(A_p T_p)` overflows long before 1/f = 1e308 s.
+pub const MIN_FREQUENCY_HZ: f64 = 0.01;
+/// The fastest flapping accepted (Hz): no flapping drive reaches 100 Hz (fish tails beat
+/// at 1-20 Hz), and each cycle is an integration event.
+pub const MAX_FREQUENCY_HZ: f64 = 100.0;
+/// The largest Strouhal number accepted: swimming animals flap at 0.2-0.4 (Triantafyllou
+/// et al. 1993); 2 leaves a wide margin.
+pub const MAX_ST: f64 = 2.0;
+
+fn st_star_ok(st: f64) -> bool {
+    st > 0.0 && st <= MAX_ST
+}
+
 impl FoilPair {
     /// Validates the settings against each other and the coefficient model.
     pub fn new(model: FoilCoefficientModel, s: FoilSettings) -> Result<Self, FoilError> {
@@ -271,6 +285,17 @@ impl FoilPair {
             }
         };
         let f = positive("frequency_hz", s.frequency_hz)?;
+        if !(MIN_FREQUENCY_HZ..=MAX_FREQUENCY_HZ).contains(&f) {
+            let problem = format!(
+                "{} Hz is outside the plausible range [{MIN_FREQUENCY_HZ}, {MAX_FREQUENCY_HZ}] Hz (a flap period from 10 ms to 100 s)",
+                crate::config::number(f)
+            );
+            return Err(FoilError { field: "frequency_hz", problem });
+        }
+        if !(st_star_ok(s.st_star)) {
+            let problem = format!("{} is outside the plausible range (0, {MAX_ST}]", s.st_star);
+            return Err(FoilError { field: "st_star", problem });
+        }
         let st_max = positive("st_max", s.st_max)?;
         let a_max = positive("a_max_m", s.a_max)?;
         let st_star = positive("st_star", s.st_star)?;

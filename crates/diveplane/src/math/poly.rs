@@ -40,10 +40,14 @@ pub fn eval(p: &[f64], s: Complex<f64>) -> Complex<f64> {
 
 /// All complex roots of `p` (degree >= 1), from the companion matrix.
 pub fn roots(p: &[f64]) -> Vec<Complex<f64>> {
-    let n = p.len() - 1;
-    if n == 0 {
-        return Vec::new();
-    }
+    try_roots(p, 0).unwrap_or_default()
+}
+
+/// [`roots`] with at most `max_niter` QR iterations (0: no limit); `None` if they do not converge.
+pub fn try_roots(p: &[f64], max_niter: usize) -> Option<Vec<Complex<f64>>> {
+    let Some(n) = p.len().checked_sub(1).filter(|&n| n > 0) else {
+        return Some(Vec::new());
+    };
     let lead = p[n];
     let mut comp = DMatrix::<f64>::zeros(n, n);
     for i in 1..n {
@@ -52,9 +56,10 @@ pub fn roots(p: &[f64]) -> Vec<Complex<f64>> {
     for i in 0..n {
         comp[(i, n - 1)] = -p[i] / lead;
     }
-    let mut r: Vec<_> = comp.complex_eigenvalues().iter().copied().collect();
+    let mut r: Vec<_> =
+        nalgebra::Schur::try_new(comp, f64::EPSILON, max_niter)?.complex_eigenvalues().iter().copied().collect();
     r.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-    r
+    Some(r)
 }
 
 #[cfg(test)]

@@ -28,8 +28,22 @@ use std::path::{Path, PathBuf};
 
 /// The most output samples a run keeps (memory: about 200 bytes each).
 pub const MAX_SAMPLES: f64 = 1e7;
-/// The most fixed steps, flap cycles or adaptive steps a run may take.
-pub const MAX_STEPS: f64 = 1e8;
+/// The most fixed steps (or flap cycles, or adaptive steps that `max_step_s` forces) a
+/// run may take: about 12 s of computing at the paper loop's 1.2 us per RK4 step.
+pub const MAX_STEPS: f64 = 1e7;
+
+/// The fastest command accepted, lambda_c or omega_r (1/s): the paper flies 0.3-0.45, and
+/// the dorsal-only loop's own bandwidth (lambda_2 = 17 rad/s) bounds what can be followed;
+/// above 10 the command's fourth derivative (lambda^4 z*) asks for camber no fin gives.
+pub const MAX_COMMAND_RATE: f64 = 10.0;
+
+/// The largest lambda_c step_s (or omega_r step_s) of an RK4 run: the command must be
+/// resolved by the step, or the first steps diverge numerically rather than physically.
+pub const MAX_COMMAND_STEP: f64 = 0.5;
+
+/// The largest damping ratio zeta_r of the second-order command: beyond it the command
+/// is so slow (time constant 2 zeta / omega) that it is no manoeuvre.
+pub const MAX_ZETA: f64 = 10.0;
 
 /// Integrator choice, validated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -183,7 +197,12 @@ impl Scenario {
     pub fn load_with_overrides(path: &Path, overrides: &[(String, String)]) -> Result<Self, ConfigError> {
         let mut value: toml::Value = load_toml(path)?;
         for (key, text) in overrides {
-            crate::config::set_toml_path(&mut value, key, crate::config::parse_override_value(text), true)
+            let parsed = crate::config::parse_override_value(text);
+            // TOML refuses a float beyond f64 (1.8e308), which would otherwise read as a string.
+            if parsed.is_str() && text.trim().parse::<f64>().is_ok_and(|v| !v.is_finite()) {
+                return Err(ConfigError::invalid(path, key.clone(), format!("--set: {text} is not a finite number")));
+            }
+            crate::config::set_toml_path(&mut value, key, parsed, true)
                 .map_err(|e| ConfigError::invalid(path, key.clone(), format!("--set: {e}")))?;
         }
         let file: ScenarioFile = value.try_into().map_err(|e: toml::de::Error| {
@@ -215,6 +234,12 @@ impl Scenario {
             finite(path, "initial.q_rad_s", i.q_rad_s)?,
             finite(path, "initial.theta_rad", i.theta_rad)?,
         ];
+        Self::plausible_command(path, &file, &nominal, initial[0])?;
+        for (metric, v) in &file.paper {
+            if let Some(x) = v.value {
+                finite(path, &format!("paper.{metric}.value"), x)?;
+            }
+        }
         let command = match file.command {
             CommandSpec::FourthOrder { lambda_c, target_depth_m, .. } => CommandGenerator::FourthOrder {
                 lambda: lambda_c,
@@ -289,9 +314,27 @@ impl Scenario {
                 })?;
                 let coefficients = FoilCoefficientModel::from_vehicle(&nominal, &vehicle_path)?;
                 let foils = Self::build_foils(path, &vehicle_path, foils_spec, coefficients, &nominal)?;
+                // Both pitch setpoints lie inside the model's validity, |theta| < theta_m.
+                let theta_m_deg = nominal.limits.theta_max.value.to_degrees();
+                let pitch_deg = |field: &str, v: f64| {
+                    if v.abs() < theta_m_deg {
+                        Ok(v)
+                    } else {
+                        Err(ConfigError::invalid(
+                            path,
+                            field,
+                            format!("{} deg is outside the plausible range (-{theta_m_deg:.1}, {theta_m_deg:.1}) deg (the vehicle's limits.theta_max)", crate::config::number(v)),
+                        ))
+                    }
+                };
+                let theta0 = pitch_deg("controller.theta_star_deg", spec.theta_star_deg)?;
+                pitch_deg(
+                    "controller.theta_step_deg",
+                    theta0 + finite(path, "controller.theta_step_deg", spec.theta_step_deg)?,
+                )?;
                 let setpoint = PitchSetpoint {
-                    initial: finite(path, "controller.theta_star_deg", spec.theta_star_deg)?.to_radians(),
-                    step: finite(path, "controller.theta_step_deg", spec.theta_step_deg)?.to_radians(),
+                    initial: theta0.to_radians(),
+                    step: spec.theta_step_deg.to_radians(),
                     step_time: finite(path, "controller.theta_step_time_s", spec.theta_step_time_s)?,
                 };
                 let model = PitchModel::new(&nominal_model, &foils, setpoint.initial);
@@ -370,8 +413,16 @@ impl Scenario {
             }
         };
         limit("simulation.sample_s", "samples (duration / sample_s)", sampling.t_end / sampling.dt, MAX_SAMPLES)?;
-        if let SimulationSpec::Rk4 { step_s, .. } = *s {
-            limit("simulation.step_s", "RK4 steps (duration / step_s)", sampling.t_end / step_s, MAX_STEPS)?;
+        match *s {
+            SimulationSpec::Rk4 { step_s, .. } => {
+                limit("simulation.step_s", "RK4 steps (duration / step_s)", sampling.t_end / step_s, MAX_STEPS)?
+            }
+            SimulationSpec::Dopri5 { max_step_s, .. } => limit(
+                "simulation.max_step_s",
+                "adaptive steps at least (duration / max_step_s)",
+                sampling.t_end / max_step_s,
+                MAX_STEPS,
+            )?,
         }
         if let Some(f) = closed_loop.foils().filter(|_| crate::control::PitchLaw::is_active(closed_loop.pitch_law())) {
             limit(
@@ -412,6 +463,64 @@ impl Scenario {
             integrator,
             file,
         })
+    }
+
+    /// Refuses a command the model cannot meaningfully follow: too fast for the loop or
+    /// the step, or a depth (target or initial) outside the surface and the vehicle's rating.
+    /// These are input errors, distinct from a divergence during a run.
+    fn plausible_command(
+        path: &Path,
+        file: &ScenarioFile,
+        nominal: &VehicleParams,
+        z0: f64,
+    ) -> Result<(), ConfigError> {
+        let rated = nominal.rated_depth();
+        let depth = |field: &str, z: f64| {
+            if (0.0..=rated).contains(&z) {
+                Ok(())
+            } else {
+                Err(ConfigError::invalid(
+                    path,
+                    field,
+                    format!("{} m is outside the plausible range [0, {rated}] m (the surface to the vehicle's rated depth, its limits.rated_depth)", crate::config::number(z)),
+                ))
+            }
+        };
+        depth("initial.z_m", z0)?;
+        let (field, rate, target) = match file.command {
+            CommandSpec::FourthOrder { lambda_c, target_depth_m, .. } => ("command.lambda_c", lambda_c, target_depth_m),
+            CommandSpec::SecondOrder { zeta, omega_rad_s, target_depth_m } => {
+                if !(zeta > 0.0 && zeta <= MAX_ZETA) {
+                    return Err(ConfigError::invalid(
+                        path,
+                        "command.zeta",
+                        format!("{} is outside the plausible range (0, {MAX_ZETA}]", crate::config::number(zeta)),
+                    ));
+                }
+                ("command.omega_rad_s", omega_rad_s, target_depth_m)
+            }
+        };
+        depth("command.target_depth_m", target)?;
+        if !(rate > 0.0 && rate <= MAX_COMMAND_RATE) {
+            return Err(ConfigError::invalid(
+                path,
+                field,
+                format!("{} 1/s is outside the plausible range (0, {MAX_COMMAND_RATE}] 1/s (faster than the loop can follow)", crate::config::number(rate)),
+            ));
+        }
+        if let SimulationSpec::Rk4 { step_s, .. } = file.simulation {
+            if rate * step_s > MAX_COMMAND_STEP {
+                return Err(ConfigError::invalid(
+                    path,
+                    field,
+                    format!(
+                        "{rate} 1/s with simulation.step_s = {step_s} s gives rate x step = {:.3}, above the limit of {MAX_COMMAND_STEP} (the step cannot resolve the command)",
+                        rate * step_s
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The target depth z* (m).

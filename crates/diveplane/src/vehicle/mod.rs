@@ -13,5 +13,6 @@ pub use fin::FinPlanform;
 pub use model::{idx, Forcing, VehicleModel, STATE_NAMES};
 pub use params::{
     ActuatorParams, Camber, CamberActuatorParams, Crossflow, FinParams, FoilModelKind, FoilsParams, Hydrodynamics,
-    Limits, MassProperties, Param, Reference, Source, Stations, VehicleParams, SCALABLE,
+    Limits, MassProperties, Param, Reference, Source, Stations, VehicleParams, DEFAULT_RATED_DEPTH_M, MAX_STATIONS,
+    PLAUSIBLE, SCALABLE,
 };

@@ -181,7 +181,62 @@ pub struct Crossflow {
 pub struct Limits {
     /// theta_m (rad) < pi/2: a run whose |theta| reaches it stops (Eq. 12 assumes |theta| <= theta_m).
     pub theta_max: Param,
+    /// Rated depth (m): no command or initial depth may lie deeper (default [`DEFAULT_RATED_DEPTH_M`]).
+    #[serde(default)]
+    pub rated_depth: Option<Param>,
 }
+
+/// The rated depth of a vehicle file that gives none (m): the paper's 1.3 m, 9.4 kg body is
+/// of the size of the smallest survey AUVs, which are rated to 100 m (REMUS 100, Hydroid).
+pub const DEFAULT_RATED_DEPTH_M: f64 = 100.0;
+
+/// The plausible range of each parameter, `(field, low, high, why)`; `low` and `high`
+/// are inclusive. Fields whose range scales with the body (positions, breadths, areas)
+/// are checked against the length in [`VehicleParams::validate`].
+pub const PLAUSIBLE: &[(&str, f64, f64, &str)] = &[
+    ("reference.length", 0.1, 100.0, "a 10 cm model to a large submarine"),
+    ("reference.speed", 0.01, 30.0, "drifting to about 60 knots"),
+    ("reference.density", 950.0, 1100.0, "fresh water to dense brine; sea water is 1020-1030"),
+    ("reference.gravity", 9.7, 9.9, "Earth's surface gravity, 9.78-9.83"),
+    ("mass.mass", 1e-6, 2.0, "a body inside a cube of side L weighs at most 2 (by 1/2 rho L^3)"),
+    ("mass.iy", 1e-9, 1.0, "mass at most 2 at most L/2 from the centre"),
+    ("hydrodynamics.z_wdot", -2.0, 2.0, "added mass is of the order of the displaced mass (at most 2)"),
+    ("hydrodynamics.z_qdot", -2.0, 2.0, "as Z_wdot'"),
+    ("hydrodynamics.z_w", -10.0, 10.0, "ten times a low-aspect-ratio lifting body's"),
+    ("hydrodynamics.z_q", -10.0, 10.0, "as Z_w'"),
+    ("hydrodynamics.m_wdot", -2.0, 2.0, "as Z_wdot'"),
+    ("hydrodynamics.m_qdot", -1.0, 1.0, "added inertia is of the order of the inertia (at most 1)"),
+    ("hydrodynamics.m_w", -10.0, 10.0, "as Z_w'"),
+    ("hydrodynamics.m_q", -10.0, 10.0, "as Z_w'"),
+    ("camber.z_delta", -100.0, 100.0, "the paper's 0.34, with a wide margin for the camber scale"),
+    ("camber.m_delta", -100.0, 100.0, "as Z_delta'"),
+    ("camber.camber_ref", 1e-6, 1e6, "the paper's calibrated 885 m, with a wide margin"),
+    ("camber.fin.count", 1.0, 16.0, "a handful of fins"),
+    ("crossflow.cd", 0.0, 2.0, "a flat plate broadside has C_D 2 (Hoerner 1965)"),
+    ("foils.incidence", -1.5708, 1.5708, "at most a right angle"),
+    ("foils.st_max", 1e-3, 2.0, "swimming animals flap at St 0.2-0.4 (Triantafyllou et al. 1993)"),
+    ("foils.frequency_max", 1e-3, 100.0, "a flapping drive above 100 Hz is no foil"),
+    ("actuators.camber.rate_max", 1e-9, 100.0, "a fin that cambers in well under a millisecond"),
+    ("actuators.camber.lag", 1e-6, 100.0, "a servo between a microsecond and minutes"),
+    ("limits.rated_depth", 0.1, 11_000.0, "the deepest ocean, the Challenger Deep, is 10.9 km"),
+];
+
+/// The body-relative ranges: `(field, multiple of L)`; the absolute value may be at most
+/// that multiple of the length (positive fields also above zero).
+const PER_LENGTH: &[(&str, f64)] = &[
+    ("mass.x_gb", 0.5),
+    ("mass.z_gb", 0.5),
+    ("camber.fin.chord", 1.0),
+    ("camber.fin.span", 1.0),
+    ("camber.fin.x_position", 0.5),
+    ("crossflow.breadth", 1.0),
+    ("foils.x_position", 1.0),
+    ("foils.a_max", 1.0),
+    ("actuators.camber.max", 1.0),
+];
+
+/// The most crossflow stations: the integral is evaluated piece by piece at every step.
+pub const MAX_STATIONS: usize = 1000;
 
 /// Which foil coefficient model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
@@ -317,6 +372,9 @@ impl VehicleParams {
             ("crossflow.cd", &self.crossflow.cd, "-"),
             ("limits.theta_max", &self.limits.theta_max, "rad"),
         ];
+        if let Some(d) = &self.limits.rated_depth {
+            out.push(("limits.rated_depth", d, "m"));
+        }
         for (name, p, unit) in [
             ("camber.z_delta", &c.z_delta, "-"),
             ("camber.m_delta", &c.m_delta, "-"),
@@ -366,6 +424,83 @@ impl VehicleParams {
         out
     }
 
+    /// The rated depth (m).
+    pub fn rated_depth(&self) -> f64 {
+        self.limits.rated_depth.as_ref().map_or(DEFAULT_RATED_DEPTH_M, |p| p.value)
+    }
+
+    /// Refuses a value outside its plausible range ([`PLAUSIBLE`], [`PER_LENGTH`], [`MAX_STATIONS`]),
+    /// giving the range and why; runs after the finiteness and unit checks.
+    fn plausible(&self, file: &Path) -> Result<(), ConfigError> {
+        let fields = self.fields();
+        for &(name, low, high, why) in PLAUSIBLE {
+            if let Some((_, p, unit)) = fields.iter().find(|(n, _, _)| *n == name) {
+                if !(low..=high).contains(&p.value) {
+                    return Err(ConfigError::invalid(
+                        file,
+                        name,
+                        format!(
+                            "{v}{u} is outside the plausible range [{}, {}]{u} ({why})",
+                            crate::config::number(low),
+                            crate::config::number(high),
+                            v = crate::config::number(p.value),
+                            u = if *unit == "-" { String::new() } else { format!(" {unit}") },
+                        ),
+                    ));
+                }
+            }
+        }
+        let l = self.reference.length.value;
+        for &(name, k) in PER_LENGTH {
+            if let Some((_, p, _)) = fields.iter().find(|(n, _, _)| *n == name) {
+                if !(p.value.abs() <= k * l) {
+                    return Err(ConfigError::invalid(
+                        file,
+                        name,
+                        format!(
+                            "{} m is outside the plausible range [-{k} L, {k} L] with L = {l} m",
+                            crate::config::number(p.value)
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Some(a) = self.foils.as_ref().and_then(|f| f.area.as_ref()) {
+            if !(a.value <= l * l) {
+                return Err(ConfigError::invalid(
+                    file,
+                    "foils.area",
+                    format!(
+                        "{} m^2 is outside the plausible range (0, L^2] with L = {l} m",
+                        crate::config::number(a.value)
+                    ),
+                ));
+            }
+        }
+        if let Some(s) = &self.crossflow.stations {
+            if s.x.len() > MAX_STATIONS {
+                return Err(ConfigError::invalid(
+                    file,
+                    "crossflow.stations",
+                    format!(
+                        "{} stations, above the limit of {MAX_STATIONS} (each is integrated at every step)",
+                        s.x.len()
+                    ),
+                ));
+            }
+            for (name, v, k) in s.x.iter().map(|&x| ("x", x, 1.0)).chain(s.b.iter().map(|&b| ("b", b, 1.0))) {
+                if !(v.is_finite() && v.abs() <= k * l) {
+                    return Err(ConfigError::invalid(
+                        file,
+                        format!("crossflow.stations.{name}"),
+                        format!("{} m is outside the plausible range [-L, L] with L = {l} m", crate::config::number(v)),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Checks units, finiteness and physical ranges; errors name the field.
     pub fn validate(&self, file: &Path) -> Result<(), ConfigError> {
         for (name, p, unit) in self.fields() {
@@ -389,6 +524,7 @@ impl VehicleParams {
                 return Err(ConfigError::invalid(file, name, format!("must be positive, got {v}")));
             }
         }
+        self.plausible(file)?;
         if self.crossflow.cd.value < 0.0 {
             return Err(ConfigError::invalid(file, "crossflow.cd", "must not be negative"));
         }

@@ -287,7 +287,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 bail!("--threads must be between 1 and 1024, got {n}");
             }
             // --resume continues the folder's own sweep; otherwise the folder is new or replaced.
-            let dir = if resume { OutputDir::in_place(&out) } else { OutputDir::prepare(&out, force)? };
+            let dir = if resume { OutputDir::in_place(&out)? } else { OutputDir::prepare(&out, force)? };
             // SIGINT/SIGTERM: finish the batch in flight, keep every finished batch, exit non-zero.
             let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
             let flag = stop.clone();
@@ -358,6 +358,8 @@ fn dispatch(cli: Cli) -> Result<()> {
 /// renamed aside, the new one renamed in, the old one deleted). Dropped without a commit,
 /// the fresh folder is deleted and the old one is left as it was.
 struct OutputDir {
+    /// Held while the output is written: a second writer of the same `--out` is refused.
+    lock: FolderLock,
     /// The folder the user named.
     target: PathBuf,
     /// Where the output is written: `target`, or the fresh sibling.
@@ -370,25 +372,34 @@ struct OutputDir {
 
 impl OutputDir {
     /// Writes straight into `target` (for `sweep --resume`, which continues the folder's own output).
-    fn in_place(target: &Path) -> Self {
-        Self { target: target.to_path_buf(), work: target.to_path_buf(), replaces: false, done: true }
+    fn in_place(target: &Path) -> Result<Self> {
+        let lock = FolderLock::acquire(target)?;
+        Ok(Self { lock, target: target.to_path_buf(), work: target.to_path_buf(), replaces: false, done: true })
     }
 
     fn prepare(target: &Path, force: bool) -> Result<Self> {
-        let meta = match std::fs::metadata(target) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Self::in_place(target)),
+        match std::fs::metadata(target) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Self::in_place(target),
             Err(e) => bail!("{}: {e}", target.display()),
-            Ok(meta) => meta,
-        };
-        if !meta.is_dir() {
-            bail!("{}: exists and is not a folder; choose another --out", target.display());
+            Ok(meta) if !meta.is_dir() => {
+                bail!("{}: exists and is not a folder; choose another --out", target.display())
+            }
+            Ok(_) => {}
         }
+        let lock = FolderLock::acquire(target)?;
         let mut names: Vec<String> = std::fs::read_dir(target)
             .with_context(|| target.display().to_string())?
             .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .filter(|n| n != LOCK_INFO)
             .collect();
         if names.is_empty() {
-            return Ok(Self::in_place(target));
+            return Ok(Self {
+                lock,
+                target: target.to_path_buf(),
+                work: target.to_path_buf(),
+                replaces: false,
+                done: true,
+            });
         }
         if !force {
             names.sort();
@@ -406,7 +417,7 @@ impl OutputDir {
         }
         std::fs::create_dir(&work)
             .with_context(|| format!("{}: cannot create the new output folder", work.display()))?;
-        Ok(Self { target: target.to_path_buf(), work, replaces: true, done: false })
+        Ok(Self { lock, target: target.to_path_buf(), work, replaces: true, done: false })
     }
 
     /// The parent folder and the name of `target`.
@@ -429,10 +440,26 @@ impl OutputDir {
         &self.work
     }
 
+    /// Removes the `.NAME.new-PID` and `.NAME.old-PID` folders that a killed `--force` run
+    /// left beside `target` (ours is already renamed in; the lock keeps any other writer out).
+    fn remove_stale_siblings(&self) {
+        let Ok((parent, name)) = Self::split(&self.target) else { return };
+        let Ok(entries) = std::fs::read_dir(&parent) else { return };
+        let (new, old) = (format!(".{name}.new-"), format!(".{name}.old-"));
+        for entry in entries.flatten() {
+            let n = entry.file_name().to_string_lossy().into_owned();
+            let pid = n.strip_prefix(&new).or_else(|| n.strip_prefix(&old));
+            if pid.is_some_and(|p| p.parse::<u32>().is_ok()) && entry.path() != self.work && entry.path().is_dir() {
+                let _ = std::fs::remove_dir_all(entry.path());
+            }
+        }
+    }
+
     /// Puts the new output in place of the old.
     fn commit(mut self) -> Result<()> {
         self.done = true;
         if !self.replaces {
+            self.remove_stale_siblings();
             return Ok(());
         }
         let (parent, name) = Self::split(&self.target)?;
@@ -450,7 +477,67 @@ impl OutputDir {
         if let Err(e) = std::fs::remove_dir_all(&old) {
             eprintln!("warning: {}: the replaced output could not be deleted: {e}", old.display());
         }
+        self.lock.moved();
+        self.remove_stale_siblings();
         Ok(())
+    }
+}
+
+/// The file in a locked output folder that names the holder (removed on release).
+const LOCK_INFO: &str = ".diveplane.lock";
+
+/// An advisory lock (flock) on an output folder, held by the folder's own handle, so the
+/// kernel releases it when the holder exits or is killed: nothing stale to detect. The
+/// holder's PID and command line are written to [`LOCK_INFO`] for the refusal message.
+struct FolderLock {
+    dir: PathBuf,
+    /// The locked handle; dropping it releases the lock.
+    _handle: std::fs::File,
+    /// We created the folder (it is removed again if nothing was written into it).
+    created: bool,
+}
+
+impl FolderLock {
+    fn acquire(dir: &Path) -> Result<Self> {
+        let created = !dir.exists();
+        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))?;
+        let handle = std::fs::File::open(dir).with_context(|| dir.display().to_string())?;
+        let info = dir.join(LOCK_INFO);
+        if let Err(e) = handle.try_lock() {
+            if let std::fs::TryLockError::WouldBlock = e {
+                let holder = std::fs::read_to_string(&info).unwrap_or_default();
+                let holder = holder.trim();
+                bail!(
+                    "{}: another diveplane is writing this folder ({}); wait for it to finish or choose another --out",
+                    dir.display(),
+                    if holder.is_empty() { "holder unknown" } else { holder }
+                );
+            }
+            bail!("{}: cannot lock the output folder: {e:?}", dir.display());
+        }
+        let command: Vec<String> = std::env::args().collect();
+        let text = format!("pid {}: {}\n", std::process::id(), command.join(" "));
+        std::fs::write(&info, text).with_context(|| format!("{}: cannot write the lock file", info.display()))?;
+        Ok(Self { dir: dir.to_path_buf(), _handle: handle, created })
+    }
+
+    /// The locked folder was replaced by the new output (and deleted with its lock file).
+    fn moved(&mut self) {
+        self.created = false;
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let info = self.dir.join(LOCK_INFO);
+        // Only our own record: after a `--force` swap the folder at `dir` is the new one.
+        if std::fs::read_to_string(&info).is_ok_and(|t| t.starts_with(&format!("pid {}:", std::process::id()))) {
+            let _ = std::fs::remove_file(&info);
+        }
+        if self.created {
+            // Fails (and keeps it) unless it is empty: a refused input leaves no folder.
+            let _ = std::fs::remove_dir(&self.dir);
+        }
     }
 }
 

@@ -216,6 +216,23 @@ fn manifest_for(plan: &Plan, shard: Shard) -> Result<Manifest, SweepError> {
     })
 }
 
+/// The fingerprint every table of a sweep directory carries: of its whole manifest
+/// (the inputs' text, total, batch size and shard).
+pub fn fingerprint_of(m: &Manifest) -> String {
+    store::fingerprint(&serde_json::to_vec(m).unwrap_or_default())
+}
+
+/// Checks that `rows` hold exactly the ids of `expected`, in order.
+fn same_ids(rows: &[Row], expected: &[u64]) -> Result<(), String> {
+    if rows.len() != expected.len() {
+        return Err(format!("holds {} runs, the batch has {}", rows.len(), expected.len()));
+    }
+    match rows.iter().zip(expected).find(|(r, &id)| r.id != id) {
+        Some((r, id)) => Err(format!("holds run {} where run {id} belongs", r.id)),
+        None => Ok(()),
+    }
+}
+
 /// The layout of a manifest's tables.
 pub fn layout_of(m: &Manifest) -> Layout {
     Layout { params: m.params.clone(), metrics: m.metrics.clone() }
@@ -257,6 +274,7 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
         diveplane::output::write_atomic(&manifest_path, &json).map_err(|e| io_err(&manifest_path, e))?;
     }
     let layout = layout_of(&manifest);
+    let fp = fingerprint_of(&manifest);
     let ids: Vec<u64> = (0..plan.total()).filter(|id| id % opts.shard.count == opts.shard.index).collect();
     let batches: Vec<&[u64]> = ids.chunks(plan.batch_size()).collect();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -278,10 +296,23 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
     for (b, batch) in batches.iter().enumerate() {
         let path = part_path(out, b);
         if path.exists() {
-            done += batch.len();
-            finished.fetch_add(batch.len(), Ordering::Relaxed);
-            report(finished.load(Ordering::Relaxed));
-            continue;
+            // A part is kept only if it is this sweep's, this batch's and intact; any other
+            // is run again, so no mix of files can give a missing or duplicated id.
+            match store::read_table_of(&path, &layout, &fp)
+                .map_err(|e| e.to_string())
+                .and_then(|rows| same_ids(&rows, batch).map_err(|p| format!("{}: {p}", path.display())))
+            {
+                Ok(()) => {
+                    done += batch.len();
+                    finished.fetch_add(batch.len(), Ordering::Relaxed);
+                    report(finished.load(Ordering::Relaxed));
+                    continue;
+                }
+                Err(problem) => {
+                    eprintln!("warning: {problem}; running batch {b} again");
+                    std::fs::remove_file(&path).map_err(|e| io_err(&path, e))?;
+                }
+            }
         }
         let stopped = opts.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst));
         if stopped || opts.stop_after_batches.is_some_and(|n| written >= n) {
@@ -300,11 +331,11 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
                 })
                 .collect()
         });
-        store::write_table(&path, &layout, &rows)?;
+        store::write_table(&path, &layout, &rows, &fp)?;
         written += 1;
         done += batch.len();
     }
-    finish(out, &manifest, &layout, batches.len(), opts.csv)
+    finish(out, &manifest, &layout, &batches, opts.csv)
 }
 
 /// Streams the parts into `runs.parquet` (one row group per part), optionally `runs.csv`,
@@ -313,11 +344,12 @@ fn finish(
     out: &Path,
     manifest: &Manifest,
     layout: &Layout,
-    parts: usize,
+    batches: &[&[u64]],
     csv: bool,
 ) -> Result<SweepSummary, SweepError> {
     let runs_path = out.join("runs.parquet");
-    let mut writer = store::TableWriter::create(&runs_path, layout)?;
+    let fp = fingerprint_of(manifest);
+    let mut writer = store::TableWriter::create(&runs_path, layout, &fp)?;
     let mut csv_writer = if csv {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(layout.columns()).map_err(|e| io_err(out, e))?;
@@ -326,8 +358,10 @@ fn finish(
         None
     };
     let mut all = Vec::new();
-    for b in 0..parts {
-        let rows = store::read_table(&part_path(out, b), layout)?;
+    for (b, batch) in batches.iter().enumerate() {
+        let path = part_path(out, b);
+        let rows = store::read_table_of(&path, layout, &fp)?;
+        same_ids(&rows, batch).map_err(|p| io_err(&path, p))?;
         writer.write(&rows)?;
         if let Some(w) = csv_writer.as_mut() {
             store::write_csv_rows(w, &rows).map_err(|e| io_err(out, e))?;
@@ -342,7 +376,25 @@ fn finish(
     }
     let summary = summarize(out, &manifest.name, layout, &all)?;
     remove_temporaries(out)?;
+    remove_stray_parts(out, batches.len())?;
     Ok(summary)
+}
+
+/// Removes files in `out/parts` that are no batch of this sweep (e.g. a copy of a part
+/// under another name): they were never read, and would confuse a reader of the folder.
+fn remove_stray_parts(out: &Path, parts: usize) -> Result<(), SweepError> {
+    let dir = out.join("parts");
+    let Ok(entries) = std::fs::read_dir(&dir) else { return Ok(()) };
+    let ours: std::collections::BTreeSet<PathBuf> = (0..parts).map(|b| part_path(out, b)).collect();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with("batch-") && name.ends_with(".parquet") && path.is_file() && !ours.contains(&path) {
+            eprintln!("warning: {}: not a batch of this sweep; removed", path.display());
+            std::fs::remove_file(&path).map_err(|e| io_err(&path, e))?;
+        }
+    }
+    Ok(())
 }
 
 /// Removes the temporaries an interrupted writer left in `out` and `out/parts` (hidden
@@ -397,35 +449,61 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
                 });
             }
         }
+        if m.total > plan::MAX_RUNS || m.shard.count == 0 || m.shard.index >= m.shard.count || m.batch_size == 0 {
+            return Err(SweepError::DifferentSweep {
+                dir: d.clone(),
+                problem: format!(
+                    "sweep.json is not a valid manifest (total {}, shard {}/{}, batch size {}; at most {} runs)",
+                    m.total,
+                    m.shard.index,
+                    m.shard.count,
+                    m.batch_size,
+                    plan::MAX_RUNS
+                ),
+            });
+        }
         let layout = layout_of(&m);
-        rows.extend(store::read_table(&d.join("runs.parquet"), &layout)?);
+        let runs = d.join("runs.parquet");
+        let part = store::read_table_of(&runs, &layout, &fingerprint_of(&m))?;
+        // Exactly this shard's ids, in order: a table of another shard, or of a truncated
+        // or extended run, is refused here, by name.
+        let expected = (m.shard.index..m.total).step_by(m.shard.count as usize);
+        if part.len() as u64 != expected.clone().count() as u64 || part.iter().zip(expected).any(|(r, id)| r.id != id) {
+            return Err(SweepError::DifferentSweep {
+                dir: d.clone(),
+                problem: format!(
+                    "runs.parquet does not hold exactly the runs of shard {}/{} ({} rows)",
+                    m.shard.index,
+                    m.shard.count,
+                    part.len()
+                ),
+            });
+        }
+        rows.extend(part);
         first.get_or_insert(m);
     }
-    let m = first.expect("at least one directory");
+    let Some(m) = first else { return Err(SweepError::Options("sweep-merge needs at least one directory".into())) };
     rows.sort_by_key(|r| r.id);
-    let mut seen = vec![false; m.total as usize];
-    for r in &rows {
-        let slot = seen.get_mut(r.id as usize).ok_or(SweepError::Ids {
-            id: r.id,
-            total: m.total,
-            problem: "a sample id is out of range",
-        })?;
-        if *slot {
-            return Err(SweepError::Ids { id: r.id, total: m.total, problem: "a sample id appears more than once" });
-        }
-        *slot = true;
+    // Sorted, the ids must be 0, 1, 2, ... total - 1: checked without memory in `total`.
+    if let Some(w) = rows.windows(2).find(|w| w[0].id == w[1].id) {
+        return Err(SweepError::Ids { id: w[0].id, total: m.total, problem: "a sample id appears more than once" });
     }
-    if let Some(missing) = seen.iter().position(|s| !s) {
-        return Err(SweepError::Ids { id: missing as u64, total: m.total, problem: "sample ids are missing, first" });
+    if let Some(r) = rows.iter().find(|r| r.id >= m.total) {
+        return Err(SweepError::Ids { id: r.id, total: m.total, problem: "a sample id is out of range" });
+    }
+    if let Some(missing) =
+        (0..m.total).zip(rows.iter().map(|r| r.id).chain(std::iter::repeat(m.total))).find(|(i, id)| i != id)
+    {
+        return Err(SweepError::Ids { id: missing.0, total: m.total, problem: "sample ids are missing, first" });
     }
     let layout = layout_of(&m);
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
-    let mut writer = store::TableWriter::create(&out.join("runs.parquet"), &layout)?;
-    for chunk in rows.chunks(m.batch_size.max(1)) {
+    let merged = Manifest { shard: Shard { index: 0, count: 1 }, ..m };
+    let mut writer = store::TableWriter::create(&out.join("runs.parquet"), &layout, &fingerprint_of(&merged))?;
+    for chunk in rows.chunks(merged.batch_size.max(1)) {
         writer.write(chunk)?;
     }
     writer.finish()?;
-    let merged = Manifest { shard: Shard { index: 0, count: 1 }, ..m };
     let mp = out.join("sweep.json");
     let json = serde_json::to_vec_pretty(&merged).map_err(|e| io_err(&mp, e))?;
     diveplane::output::write_atomic(&mp, &json).map_err(|e| io_err(&mp, e))?;

@@ -1,9 +1,14 @@
 //! Sweep rows on disk: Parquet (one file per finished batch, then `runs.parquet`
 //! streamed part by part as row groups) and an optional CSV. Every file is written
 //! through a temporary name and a rename, so each one on disk is complete.
+//!
+//! Each Parquet file carries, in its key-value metadata, the fingerprint of the sweep
+//! that wrote it, its row count, its first and last id and a CRC-32 of its rows, so a
+//! reader can tell a part of another sweep or shard, a truncated or an edited one.
 
 use parquet::basic::Compression;
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::file::writer::SerializedFileWriter;
@@ -109,17 +114,92 @@ impl Layout {
     }
 }
 
+/// Metadata keys of a table's integrity record.
+const KEY_FINGERPRINT: &str = "diveplane.fingerprint";
+const KEY_ROWS: &str = "diveplane.rows";
+const KEY_FIRST: &str = "diveplane.first_id";
+const KEY_LAST: &str = "diveplane.last_id";
+const KEY_CHECKSUM: &str = "diveplane.rows_crc32";
+
+/// A running CRC-32 over the rows' exact content (ids, bit patterns, status, message).
+#[derive(Default)]
+struct RowDigest {
+    crc: crc32fast::Hasher,
+    rows: u64,
+    first: Option<u64>,
+    last: Option<u64>,
+}
+
+impl RowDigest {
+    fn add(&mut self, r: &Row) {
+        let c = &mut self.crc;
+        c.update(&r.id.to_le_bytes());
+        for v in &r.params {
+            c.update(&v.to_bits().to_le_bytes());
+        }
+        for m in &r.metrics {
+            match m {
+                Some(v) => {
+                    c.update(&[1]);
+                    c.update(&v.to_bits().to_le_bytes());
+                }
+                None => c.update(&[0]),
+            }
+        }
+        c.update(r.status.as_str().as_bytes());
+        c.update(&(r.message.len() as u64).to_le_bytes());
+        c.update(r.message.as_bytes());
+        self.rows += 1;
+        self.first.get_or_insert(r.id);
+        self.last = Some(r.id);
+    }
+
+    fn record(&self) -> Integrity {
+        Integrity {
+            fingerprint: String::new(),
+            rows: self.rows,
+            first_id: self.first,
+            last_id: self.last,
+            checksum: format!("{:08x}", self.crc.clone().finalize()),
+        }
+    }
+}
+
+/// A table's integrity record, as stored in its metadata.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Integrity {
+    /// The fingerprint of the sweep (and shard) that wrote it ([`fingerprint`]).
+    pub fingerprint: String,
+    /// Rows in the file.
+    pub rows: u64,
+    /// The first row's id (none when empty).
+    pub first_id: Option<u64>,
+    /// The last row's id.
+    pub last_id: Option<u64>,
+    /// CRC-32 of the rows, hex.
+    pub checksum: String,
+}
+
+/// The fingerprint of a sweep's identity (its manifest, serialised): CRC-32 in hex, with
+/// the length, so a part of another sweep or another shard does not pass for one of ours.
+pub fn fingerprint(identity: &[u8]) -> String {
+    format!("{:08x}-{}", crc32fast::hash(identity), identity.len())
+}
+
 /// Streams row groups into one Parquet file, renamed into place on `finish`.
 pub struct TableWriter {
     writer: SerializedFileWriter<std::fs::File>,
     tmp: std::path::PathBuf,
     path: std::path::PathBuf,
     layout: Layout,
+    fingerprint: String,
+    digest: RowDigest,
 }
 
 impl TableWriter {
-    /// Starts `path` (written as a temporary file until [`TableWriter::finish`]).
-    pub fn create(path: &Path, layout: &Layout) -> Result<Self, StoreError> {
+    /// Starts `path` (written as a temporary file until [`TableWriter::finish`]), for the
+    /// sweep whose [`fingerprint`] is given.
+    pub fn create(path: &Path, layout: &Layout, fingerprint: &str) -> Result<Self, StoreError> {
         let schema = Arc::new(parse_message_type(&layout.schema()).map_err(|e| store_err(path, e))?);
         let props = Arc::new(WriterProperties::builder().set_compression(Compression::SNAPPY).build());
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("runs.parquet");
@@ -129,7 +209,14 @@ impl TableWriter {
         }
         let file = std::fs::File::create(&tmp).map_err(|e| store_err(&tmp, e))?;
         let writer = SerializedFileWriter::new(file, schema, props).map_err(|e| store_err(path, e))?;
-        Ok(Self { writer, tmp, path: path.to_path_buf(), layout: layout.clone() })
+        Ok(Self {
+            writer,
+            tmp,
+            path: path.to_path_buf(),
+            layout: layout.clone(),
+            fingerprint: fingerprint.to_string(),
+            digest: RowDigest::default(),
+        })
     }
 
     /// Appends `rows` as one row group.
@@ -139,6 +226,12 @@ impl TableWriter {
         let mut rg = self.writer.next_row_group().map_err(e)?;
         let n_params = self.layout.params.len();
         let n_metrics = self.layout.metrics.len();
+        if let Some(r) = rows.iter().find(|r| r.params.len() != n_params || r.metrics.len() != n_metrics) {
+            return Err(store_err(p, format!("run {} does not have this table's columns", r.id)));
+        }
+        for r in rows {
+            self.digest.add(r);
+        }
         let mut index = 0;
         while let Some(mut col) = rg.next_column().map_err(e)? {
             if index == 0 {
@@ -173,24 +266,94 @@ impl TableWriter {
     }
 
     /// Writes the footer and renames the file into place.
-    pub fn finish(self) -> Result<(), StoreError> {
+    pub fn finish(mut self) -> Result<(), StoreError> {
         let p = self.path.clone();
+        let rec = self.digest.record();
+        let id = |v: Option<u64>| v.map_or_else(String::new, |v| v.to_string());
+        for (k, v) in [
+            (KEY_FINGERPRINT, self.fingerprint.clone()),
+            (KEY_ROWS, rec.rows.to_string()),
+            (KEY_FIRST, id(rec.first_id)),
+            (KEY_LAST, id(rec.last_id)),
+            (KEY_CHECKSUM, rec.checksum),
+        ] {
+            self.writer.append_key_value_metadata(KeyValue::new(k.to_string(), v));
+        }
         self.writer.close().map_err(|e| store_err(&p, e))?;
         std::fs::rename(&self.tmp, &self.path).map_err(|e| store_err(&p, e))
     }
 }
 
 /// Writes `rows` to a complete Parquet file at `path`.
-pub fn write_table(path: &Path, layout: &Layout, rows: &[Row]) -> Result<(), StoreError> {
-    let mut w = TableWriter::create(path, layout)?;
+pub fn write_table(path: &Path, layout: &Layout, rows: &[Row], fingerprint: &str) -> Result<(), StoreError> {
+    let mut w = TableWriter::create(path, layout, fingerprint)?;
     w.write(rows)?;
     w.finish()
 }
 
-/// Reads every row of a table written with `layout`.
+/// Reads every row of a table written with `layout`, checking its rows against its
+/// integrity record (a table without one is refused: it was not written by this version).
 pub fn read_table(path: &Path, layout: &Layout) -> Result<Vec<Row>, StoreError> {
+    read_checked(path, layout).map(|(rows, _)| rows)
+}
+
+/// Reads a table as [`read_table`] does and also requires it to carry `fingerprint`.
+pub fn read_table_of(path: &Path, layout: &Layout, fingerprint: &str) -> Result<Vec<Row>, StoreError> {
+    let (rows, rec) = read_checked(path, layout)?;
+    if rec.fingerprint != fingerprint {
+        return Err(store_err(
+            path,
+            format!("written by another sweep or shard (fingerprint {}, expected {fingerprint})", rec.fingerprint),
+        ));
+    }
+    Ok(rows)
+}
+
+/// The rows and the integrity record, once they agree.
+fn read_checked(path: &Path, layout: &Layout) -> Result<(Vec<Row>, Integrity), StoreError> {
+    if let Some(problem) = diveplane::config::not_a_regular_file(path).filter(|p| !p.contains("bytes")) {
+        return Err(store_err(path, problem));
+    }
     let file = std::fs::File::open(path).map_err(|e| store_err(path, e))?;
     let reader = SerializedFileReader::new(file).map_err(|e| store_err(path, e))?;
+    let kv = reader.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
+    let get = |k: &str| kv.iter().find(|e| e.key == k).and_then(|e| e.value.clone());
+    let no_record = || {
+        store_err(path, "has no integrity record (fingerprint, id range, checksum); it was not written by this version of diveplane")
+    };
+    let num = |k: &str| -> Result<Option<u64>, StoreError> {
+        match get(k) {
+            None => Err(no_record()),
+            Some(v) if v.is_empty() => Ok(None),
+            Some(v) => {
+                v.parse().map(Some).map_err(|_| store_err(path, format!("metadata {k} = {v:?} is not a number")))
+            }
+        }
+    };
+    let stored = Integrity {
+        fingerprint: get(KEY_FINGERPRINT).ok_or_else(no_record)?,
+        rows: num(KEY_ROWS)?.ok_or_else(no_record)?,
+        first_id: num(KEY_FIRST)?,
+        last_id: num(KEY_LAST)?,
+        checksum: get(KEY_CHECKSUM).ok_or_else(no_record)?,
+    };
+    let rows = decode(path, &reader, layout)?;
+    let mut digest = RowDigest::default();
+    rows.iter().for_each(|r| digest.add(r));
+    let found = Integrity { fingerprint: stored.fingerprint.clone(), ..digest.record() };
+    if found != stored {
+        return Err(store_err(
+            path,
+            format!(
+                "its rows do not match its integrity record ({} rows, ids {:?}..{:?}, crc {} stored; {} rows, ids {:?}..{:?}, crc {} found)",
+                stored.rows, stored.first_id, stored.last_id, stored.checksum, found.rows, found.first_id, found.last_id, found.checksum
+            ),
+        ));
+    }
+    Ok((rows, stored))
+}
+
+fn decode(path: &Path, reader: &SerializedFileReader<std::fs::File>, layout: &Layout) -> Result<Vec<Row>, StoreError> {
     let names: Vec<String> =
         reader.metadata().file_metadata().schema_descr().columns().iter().map(|c| c.name().to_string()).collect();
     if names != layout.columns() {
@@ -201,6 +364,10 @@ pub fn read_table(path: &Path, layout: &Layout) -> Result<Vec<Row>, StoreError> 
     for row in reader.get_row_iter(None).map_err(|e| store_err(path, e))? {
         let row = row.map_err(|e| store_err(path, e))?;
         let fields: Vec<&Field> = row.get_column_iter().map(|(_, f)| f).collect();
+        // The schema was checked, but a row of another shape is an error, not an index panic.
+        if fields.len() != 3 + np + nm {
+            return Err(store_err(path, "a row has the wrong number of columns"));
+        }
         let num = |f: &Field| match f {
             Field::Double(v) => Some(*v),
             _ => None,
@@ -210,7 +377,7 @@ pub fn read_table(path: &Path, layout: &Layout) -> Result<Vec<Row>, StoreError> 
             _ => String::new(),
         };
         let id = match fields[0] {
-            Field::Long(v) => *v as u64,
+            Field::Long(v) => u64::try_from(*v).map_err(|_| store_err(path, format!("run_id {v} is negative")))?,
             _ => return Err(store_err(path, "run_id is not an integer")),
         };
         let status = Status::parse(&text(fields[1 + np + nm])).ok_or_else(|| store_err(path, "unknown status"))?;

@@ -106,8 +106,9 @@ pub enum SimError {
     Settings(String),
 }
 
-/// The most steps (accepted and rejected) one run may take.
-pub const STEP_BUDGET: u64 = 100_000_000;
+/// The most steps (accepted and rejected) one run may take: about 20 s of Dormand-Prince
+/// on the paper loop; the shipped adaptive runs take a few thousand.
+pub const STEP_BUDGET: u64 = 10_000_000;
 
 impl SimError {
     /// True for a run that diverged (as opposed to one that faulted).

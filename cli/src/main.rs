@@ -1235,6 +1235,9 @@ fn cmd_export(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The most repeats of `time`: a benchmark of a 40 s run takes at most minutes.
+const MAX_REPEAT: usize = 10_000;
+
 fn cmd_time(
     path: &Path,
     repeat: usize,
@@ -1243,19 +1246,32 @@ fn cmd_time(
     timeseries: Option<&Path>,
     overrides: &[(String, String)],
 ) -> Result<()> {
+    if !(1..=MAX_REPEAT).contains(&repeat) {
+        bail!("--repeat must be between 1 and {MAX_REPEAT}, got {repeat}");
+    }
+    if let Some(rtol) = rtol {
+        for (flag, v) in [("--rtol", rtol), ("--atol", atol)] {
+            if !(v.is_finite() && (1e-14..=1.0).contains(&v)) {
+                bail!(
+                    "--{}: {} is outside the range [1e-14, 1] (tighter than f64 resolves, or no accuracy at all)",
+                    &flag[2..],
+                    diveplane::config::number(v)
+                );
+            }
+        }
+    }
     let mut s = load_scenario(path, overrides)?;
     if let Some(rtol) = rtol {
         s.integrator =
             diveplane::scenario::Integrator::Dopri5(diveplane::sim::Tolerances { rtol, atol, ..Default::default() });
     }
-    let repeat = repeat.max(1);
     let mut last = None;
     let t0 = std::time::Instant::now();
     for _ in 0..repeat {
         last = Some(s.run().map_err(|f| anyhow::anyhow!("{}: {}", path.display(), f.error))?);
     }
     let per_run = t0.elapsed().as_secs_f64() / repeat as f64;
-    let r = last.expect("at least one run");
+    let Some(r) = last else { bail!("--repeat must be at least 1") };
     if let Some(p) = timeseries {
         let bytes = output::timeseries::to_csv(&r.samples, s.target_depth())?;
         output::write_atomic(p, &bytes)?;

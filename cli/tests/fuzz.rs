@@ -15,7 +15,8 @@
 //!   cargo nextest run --release -p diveplane-cli -E 'test(fuzz_long)' --run-ignored only --no-capture
 //! ```
 //!
-//! It prints the count per outcome class and writes it to `$DIVEPLANE_FUZZ_OUT/counts.json`.
+//! It prints the count per outcome class and writes it to `$DIVEPLANE_FUZZ_OUT/counts.json`;
+//! `DIVEPLANE_FUZZ_SEED` picks the seed and `DIVEPLANE_FUZZ_BIN` another binary.
 
 mod common;
 
@@ -281,12 +282,18 @@ fn is_failure(class: &str) -> bool {
     matches!(class, "panic" | "abort" | "timeout" | "accepted_invalid" | "bad_error")
 }
 
+/// The binary under test: `DIVEPLANE_FUZZ_BIN` (e.g. a copy, so that a long run is not
+/// disturbed by a rebuild), else the one cargo built.
+fn binary() -> PathBuf {
+    std::env::var_os("DIVEPLANE_FUZZ_BIN").map_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_diveplane")), PathBuf::from)
+}
+
 /// Runs the binary under the limits.
 fn exec(dir: &Path, args: &[String]) -> (Option<i32>, bool, String, String) {
     let mut child = Command::new("sh")
         .arg("-c")
         .arg(format!("ulimit -v {MEMORY_KIB} && exec \"$0\" \"$@\""))
-        .arg(env!("CARGO_BIN_EXE_diveplane"))
+        .arg(binary())
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::piped())
@@ -466,13 +473,13 @@ fn classify(job: &Job, dir: &Path, code: Option<i32>, killed: bool, stdout: &str
     }
 }
 
-/// The small sweep of the harness: 3 plants x 2 wave amplitudes, batches of 2.
+/// The small sweep of the harness: 2 plants x 2 wave amplitudes, one run per batch.
 fn sweep_text() -> String {
     std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml"))
         .unwrap()
         .replace("base = \"base_fig3_waves.toml\"", "base = \"scenario.toml\"")
-        .replace("samples = 1000", "samples = 3")
-        .replace("batch_size = 500", "batch_size = 2")
+        .replace("samples = 1000", "samples = 2")
+        .replace("batch_size = 500", "batch_size = 1")
 }
 
 /// Writes the case's files into `dir` and returns the command line.
@@ -561,7 +568,7 @@ fn damage_output(case: &Case, dir: &Path) {
         Damage::ManifestNumber { value } => {
             let p = dir.join("out/sweep.json");
             if let Ok(text) = std::fs::read_to_string(&p) {
-                std::fs::write(&p, text.replacen("\"total\": 6", &format!("\"total\": {}", VALUES[value]), 1)).unwrap();
+                std::fs::write(&p, text.replacen("\"total\": 4", &format!("\"total\": {}", VALUES[value]), 1)).unwrap();
             }
         }
         Damage::Temporary => {

@@ -215,3 +215,42 @@ fn a_successful_force_run_removes_what_killed_runs_left_beside_and_inside() {
         std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert!(inside.iter().all(|n| !n.starts_with('.')), "{inside:?}");
 }
+
+/// Fuzz reproducer (`fuzz_long`, seed 1, case 1502): eight flipped bytes in a part made the
+/// Parquet reader panic ("not implemented" in its thrift decoder) during `--resume`.
+#[test]
+fn a_part_with_flipped_bytes_is_run_again_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(common::paper_vehicle(), d.join("vehicle.toml")).unwrap();
+    let base = std::fs::read_to_string(common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
+    std::fs::write(
+        d.join("scenario.toml"),
+        base.replace("vehicle = \"../vehicles/paper.toml\"", "vehicle = \"vehicle.toml\"")
+            .replace("duration_s = 40.0", "duration_s = 8.0"),
+    )
+    .unwrap();
+    let bench = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml")).unwrap();
+    std::fs::write(
+        d.join("sweep.toml"),
+        bench
+            .replace("base = \"base_fig3_waves.toml\"", "base = \"scenario.toml\"")
+            .replace("samples = 1000", "samples = 3")
+            .replace("batch_size = 500", "batch_size = 2"),
+    )
+    .unwrap();
+    let (sweep, out) = (d.join("sweep.toml"), d.join("out"));
+    let o = cli(&["sweep", s(&sweep), "--out", s(&out), "--stop-after-batches", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    let part = out.join("parts/batch-000000.parquet");
+    let mut bytes = std::fs::read(&part).unwrap();
+    let seed: u64 = 1936054686572139235;
+    for k in 0..8u64 {
+        let i = (seed.wrapping_mul(k + 1).rotate_left(17) as usize) % bytes.len();
+        bytes[i] ^= 0x5a;
+    }
+    std::fs::write(&part, bytes).unwrap();
+    let err = ok(&["sweep", s(&sweep), "--out", s(&out), "--resume"]);
+    assert!(err.contains("batch-000000.parquet") && !err.contains("panicked"), "{err}");
+    assert_eq!(ids(&out), (0..6).collect::<Vec<_>>());
+}

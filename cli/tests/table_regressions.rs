@@ -316,3 +316,38 @@ fn a_grid_of_a_hundred_thousand_values_plans_quickly_and_is_bounded_by_batches()
     .unwrap();
     refused(&["sweep", s(&samples), "--out", s(&dir.path().join("o2"))], &["samples.toml", "limit of 100000000 runs"]);
 }
+
+/// Fuzz reproducers (`fuzz_long`, seed 1): a sweep's base scenario naming an empty or
+/// folder path as its vehicle gave "`.: cannot read file`" without the base or the field.
+#[test]
+fn a_sweep_base_naming_a_bad_vehicle_names_the_base_and_its_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let bench = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml")).unwrap();
+    let base = std::fs::read_to_string(common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), bench.replace("base_fig3_waves.toml", "base.toml")).unwrap();
+    for (vehicle, problem) in [("", "is a directory"), (".", "is a directory"), ("nowhere.toml", "cannot be read")] {
+        std::fs::write(
+            dir.path().join("base.toml"),
+            base.replace("vehicle = \"../vehicles/paper.toml\"", &format!("vehicle = {vehicle:?}")),
+        )
+        .unwrap();
+        let out = dir.path().join("out");
+        refused(
+            &["sweep", s(&dir.path().join("sweep.toml")), "--out", s(&out)],
+            &["base.toml", "field `vehicle`", problem],
+        );
+        assert!(!out.exists());
+    }
+}
+
+/// Fuzz reproducer (`fuzz_long`, seed 1, case 448): a wave a million times faster made each
+/// adaptive run crawl towards its step budget (a sweep of them outlived the kill-switch).
+#[test]
+fn a_wave_faster_than_any_sea_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let waves = common::root().join("sweeps/base_fig3_waves.toml");
+    refused(
+        &["run", s(&waves), "--out", s(&dir.path().join("out")), "--set", "waves.frequency_rad_s=5.817e6"],
+        &["base_fig3_waves.toml", "waves.frequency_rad_s", "5.817e6", "plausible range (0, 50]"],
+    );
+}

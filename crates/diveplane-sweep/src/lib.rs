@@ -241,8 +241,8 @@ pub fn layout_of(m: &Manifest) -> Layout {
 /// Runs (or resumes) a sweep into `opts.out`; returns the summary.
 pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
     let plan = Plan::load(sweep_path)?;
-    let vehicle_path = resolve_beside(&plan.base_path, &plan.base.vehicle);
-    let nominal = VehicleParams::load(&vehicle_path)?;
+    let nominal =
+        diveplane::config::load_referenced(&plan.base_path, "vehicle", &plan.base.vehicle, VehicleParams::load)?;
     // Build the base once so that a broken base scenario fails before any run.
     Scenario::from_parts(&plan.base_path, plan.base.clone(), nominal.clone())?;
     let manifest = manifest_for(&plan, opts.shard)?;

@@ -309,8 +309,26 @@ pub fn read_table_of(path: &Path, layout: &Layout, fingerprint: &str) -> Result<
     Ok(rows)
 }
 
+/// Runs a Parquet decode, turning a panic of the reader into an error of the file: parquet 53
+/// panics on some damaged footers (its thrift decoder's "not implemented"), and a damaged
+/// file is the file's fault. The panic message is silenced for the duration (hooks are
+/// global, so the swap is serialised).
+fn guarded<T>(path: &Path, f: impl FnOnce() -> Result<T, StoreError>) -> Result<T, StoreError> {
+    static HOOK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _serial = HOOK.lock().unwrap_or_else(|e| e.into_inner());
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    std::panic::set_hook(hook);
+    result.unwrap_or_else(|_| Err(store_err(path, "is damaged: the Parquet reader cannot decode it")))
+}
+
 /// The rows and the integrity record, once they agree.
 fn read_checked(path: &Path, layout: &Layout) -> Result<(Vec<Row>, Integrity), StoreError> {
+    guarded(path, || read_checked_unguarded(path, layout))
+}
+
+fn read_checked_unguarded(path: &Path, layout: &Layout) -> Result<(Vec<Row>, Integrity), StoreError> {
     if let Some(problem) = diveplane::config::not_a_regular_file(path).filter(|p| !p.contains("bytes")) {
         return Err(store_err(path, problem));
     }

@@ -41,6 +41,11 @@ pub const MAX_COMMAND_RATE: f64 = 10.0;
 /// resolved by the step, or the first steps diverge numerically rather than physically.
 pub const MAX_COMMAND_STEP: f64 = 0.5;
 
+/// The fastest regular wave (rad/s): a 0.13 s period, shorter than any wave whose motion
+/// reaches a vehicle below the surface (ocean waves are 0.05-3 Hz); faster ones only make
+/// an adaptive integrator crawl to its step budget.
+pub const MAX_WAVE_FREQUENCY: f64 = 50.0;
+
 /// The largest damping ratio zeta_r of the second-order command: beyond it the command
 /// is so slow (time constant 2 zeta / omega) that it is no manoeuvre.
 pub const MAX_ZETA: f64 = 10.0;
@@ -728,6 +733,16 @@ impl Scenario {
     }
 
     fn build_waves(path: &Path, w: &WaveSpec) -> Result<WaveDisturbance, ConfigError> {
+        if !(w.frequency_rad_s <= MAX_WAVE_FREQUENCY) {
+            return Err(ConfigError::invalid(
+                path,
+                "waves.frequency_rad_s",
+                format!(
+                    "{} rad/s is outside the plausible range (0, {MAX_WAVE_FREQUENCY}] rad/s (a wave period of 0.13 s or longer)",
+                    crate::config::number(w.frequency_rad_s)
+                ),
+            ));
+        }
         WaveDisturbance::new(RegularWave {
             frequency: w.frequency_rad_s,
             decay: w.decay_per_m,

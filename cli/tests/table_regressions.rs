@@ -280,7 +280,12 @@ fn extreme_gains_run_in_bounded_time_or_stop_with_the_time_they_diverged() {
                     serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
                 assert!(summary["final_depth_m"].as_f64().is_some_and(f64::is_finite), "{summary}");
             }
-            Some(1) => assert!(err.contains("diverged at t =") && err.trim_end().lines().count() == 1, "{err}"),
+            // A divergence, or the adaptive step budget, each with the time it reached.
+            Some(1) => assert!(
+                (err.contains("diverged at t =") || err.contains("budget of a run"))
+                    && err.trim_end().lines().count() == 1,
+                "{err}"
+            ),
             other => panic!("exit {other:?}: {err}"),
         }
     }

@@ -32,13 +32,13 @@ pub enum AnalysisError {
         /// The zeros found, formatted.
         zeros: String,
     },
-    /// A or b holds a value that is not finite or beyond [`MAX_ENTRY`].
+    /// A or b holds a value that is not finite or beyond `MAX_ENTRY` (1e12).
     #[error("the linear model holds {value:e}, beyond the limit of {MAX_ENTRY:e} (the vehicle's scales or coefficients are implausible)")]
     Implausible {
         /// The offending entry.
         value: f64,
     },
-    /// An iterative decomposition did not converge within [`MAX_ITERATIONS`].
+    /// An iterative decomposition did not converge within `MAX_ITERATIONS` (10,000).
     #[error("the {what} of the linear model did not converge in {MAX_ITERATIONS} iterations")]
     NotConverged {
         /// Which decomposition.

@@ -213,7 +213,7 @@ pub const PLAUSIBLE: &[(&str, f64, f64, &str)] = &[
     ("camber.camber_ref", 1e-6, 1e6, "the paper's calibrated 885 m, with a wide margin"),
     ("camber.fin.count", 1.0, 16.0, "a handful of fins"),
     ("crossflow.cd", 0.0, 2.0, "a flat plate broadside has C_D 2 (Hoerner 1965)"),
-    ("foils.incidence", -1.5708, 1.5708, "at most a right angle"),
+    ("foils.incidence", -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, "at most a right angle"),
     ("foils.st_max", 1e-3, 2.0, "swimming animals flap at St 0.2-0.4 (Triantafyllou et al. 1993)"),
     ("foils.frequency_max", 1e-3, 100.0, "a flapping drive above 100 Hz is no foil"),
     ("actuators.camber.rate_max", 1e-9, 100.0, "a fin that cambers in well under a millisecond"),

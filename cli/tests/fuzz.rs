@@ -30,9 +30,10 @@ use std::time::{Duration, Instant};
 
 /// Address-space limit of each case (KiB): the campaign's 3 GiB.
 const MEMORY_KIB: u64 = 3 << 20;
-/// The kill-switch against hangs. The slowest accepted input (10^7 RK4 steps) takes about
-/// 12 s on an idle core; the machine running the suite is shared, so this is generous.
-const KILL_AFTER: Duration = Duration::from_secs(60);
+/// The kill-switch against hangs. The slowest accepted input (10^7 RK4 or adaptive steps)
+/// takes 12-20 s on an idle core; the machines running the suite are shared (load 3 on 2
+/// cores while this was written), so this is generous.
+const KILL_AFTER: Duration = Duration::from_secs(120);
 
 /// Replacement values for a number: boundaries, non-finite, huge integers, wrong types.
 const VALUES: &[&str] = &[
@@ -162,9 +163,9 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 
 fn damage() -> impl Strategy<Value = Damage> {
     prop_oneof![
-        (0..4usize, 0.0..1.0f64).prop_map(|(part, keep)| Damage::Truncate { part, keep }),
-        (0..4usize, 0..4usize).prop_map(|(from, to)| Damage::CopyOver { from, to }),
-        (0..4usize, any::<u64>()).prop_map(|(part, seed)| Damage::Garbage { part, seed }),
+        (0..2usize, 0.0..1.0f64).prop_map(|(part, keep)| Damage::Truncate { part, keep }),
+        (0..2usize, 0..2usize).prop_map(|(from, to)| Damage::CopyOver { from, to }),
+        (0..2usize, any::<u64>()).prop_map(|(part, seed)| Damage::Garbage { part, seed }),
         (0..VALUES.len()).prop_map(|value| Damage::ManifestNumber { value }),
         Just(Damage::Temporary),
     ]
@@ -176,7 +177,7 @@ fn job() -> impl Strategy<Value = Job> {
         2 => prop::option::of((0..VALUES.len(), 0..3usize)).prop_map(|pitch| Job::Analyze { pitch }),
         1 => (0..VALUES.len()).prop_map(|target| Job::Calibrate { target }),
         2 => (0..5usize).prop_map(|threads| Job::Sweep { threads }),
-        2 => (0..3usize, damage()).prop_map(|(stop, damage)| Job::Resume { stop, damage }),
+        2 => (0..2usize, damage()).prop_map(|(stop, damage)| Job::Resume { stop, damage }),
     ]
 }
 
@@ -473,12 +474,13 @@ fn classify(job: &Job, dir: &Path, code: Option<i32>, killed: bool, stdout: &str
     }
 }
 
-/// The small sweep of the harness: 2 plants x 2 wave amplitudes, one run per batch.
+/// The small sweep of the harness: 1 plant x 2 wave amplitudes, one run per batch (a mutated
+/// base can make each run take up to the step budget, so the sweep is kept small).
 fn sweep_text() -> String {
     std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml"))
         .unwrap()
         .replace("base = \"base_fig3_waves.toml\"", "base = \"scenario.toml\"")
-        .replace("samples = 1000", "samples = 2")
+        .replace("samples = 1000", "samples = 1")
         .replace("batch_size = 500", "batch_size = 1")
 }
 
@@ -568,7 +570,7 @@ fn damage_output(case: &Case, dir: &Path) {
         Damage::ManifestNumber { value } => {
             let p = dir.join("out/sweep.json");
             if let Ok(text) = std::fs::read_to_string(&p) {
-                std::fs::write(&p, text.replacen("\"total\": 4", &format!("\"total\": {}", VALUES[value]), 1)).unwrap();
+                std::fs::write(&p, text.replacen("\"total\": 2", &format!("\"total\": {}", VALUES[value]), 1)).unwrap();
             }
         }
         Damage::Temporary => {

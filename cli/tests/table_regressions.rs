@@ -158,11 +158,11 @@ fn sample_and_step_counts_beyond_the_limits_are_refused() {
     // 1e-308 gave a timeseries of "inf" rows.
     refused(
         &["run", s(&fig3), "--out", s(&out), "--set", "simulation.sample_s=1e-308"],
-        &["simulation.sample_s", "inf", "limit of 1e7"],
+        &["simulation.sample_s", "inf", "limit of 1e6"],
     );
     refused(
         &["run", s(&fig3), "--out", s(&out), "--set", "simulation.duration_s=1e6", "--set", "simulation.sample_s=1e-6"],
-        &["simulation.duration_s=1e6", "simulation.sample_s", "limit of 1e7"],
+        &["simulation.duration_s=1e6", "simulation.sample_s", "limit of 1e6"],
     );
     let long = common::edited(
         &fig3,
@@ -354,5 +354,17 @@ fn a_wave_faster_than_any_sea_is_refused() {
     refused(
         &["run", s(&waves), "--out", s(&dir.path().join("out")), "--set", "waves.frequency_rad_s=5.817e6"],
         &["base_fig3_waves.toml", "waves.frequency_rad_s", "5.817e6", "plausible range (0, 50]"],
+    );
+}
+
+/// Fuzz reproducer (`fuzz_long`, seed 7, case 2203): 8e6 samples were within the old limit
+/// of 10^7 but took over a minute to write as CSV and draw on a loaded machine.
+#[test]
+fn a_million_samples_is_the_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig3 = common::paper_scenario("fig3_nominal");
+    refused(
+        &["run", s(&fig3), "--out", s(&dir.path().join("out")), "--set", "simulation.sample_s=1e-5"],
+        &["simulation.sample_s", "4.000e6", "limit of 1e6"],
     );
 }

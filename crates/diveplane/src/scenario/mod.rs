@@ -26,8 +26,9 @@ use crate::sim::{StepStats, Stepper, Tolerances};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use std::path::{Path, PathBuf};
 
-/// The most output samples a run keeps (memory: about 200 bytes each).
-pub const MAX_SAMPLES: f64 = 1e7;
+/// The most output samples a run keeps: about 200 MB in memory (200 bytes each) and
+/// 300 MB of CSV; a 40 s paper run has 4,000.
+pub const MAX_SAMPLES: f64 = 1e6;
 /// The most fixed steps (or flap cycles, or adaptive steps that `max_step_s` forces) a
 /// run may take: about 12 s of computing at the paper loop's 1.2 us per RK4 step.
 pub const MAX_STEPS: f64 = 1e7;

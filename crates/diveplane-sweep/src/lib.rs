@@ -216,6 +216,23 @@ fn manifest_for(plan: &Plan, shard: Shard) -> Result<Manifest, SweepError> {
     })
 }
 
+/// The fingerprint every table of a sweep directory carries: of its whole manifest
+/// (the inputs' text, total, batch size and shard).
+pub fn fingerprint_of(m: &Manifest) -> String {
+    store::fingerprint(&serde_json::to_vec(m).unwrap_or_default())
+}
+
+/// Checks that `rows` hold exactly the ids of `expected`, in order.
+fn same_ids(rows: &[Row], expected: &[u64]) -> Result<(), String> {
+    if rows.len() != expected.len() {
+        return Err(format!("holds {} runs, the batch has {}", rows.len(), expected.len()));
+    }
+    match rows.iter().zip(expected).find(|(r, &id)| r.id != id) {
+        Some((r, id)) => Err(format!("holds run {} where run {id} belongs", r.id)),
+        None => Ok(()),
+    }
+}
+
 /// The layout of a manifest's tables.
 pub fn layout_of(m: &Manifest) -> Layout {
     Layout { params: m.params.clone(), metrics: m.metrics.clone() }
@@ -224,8 +241,8 @@ pub fn layout_of(m: &Manifest) -> Layout {
 /// Runs (or resumes) a sweep into `opts.out`; returns the summary.
 pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
     let plan = Plan::load(sweep_path)?;
-    let vehicle_path = resolve_beside(&plan.base_path, &plan.base.vehicle);
-    let nominal = VehicleParams::load(&vehicle_path)?;
+    let nominal =
+        diveplane::config::load_referenced(&plan.base_path, "vehicle", &plan.base.vehicle, VehicleParams::load)?;
     // Build the base once so that a broken base scenario fails before any run.
     Scenario::from_parts(&plan.base_path, plan.base.clone(), nominal.clone())?;
     let manifest = manifest_for(&plan, opts.shard)?;
@@ -257,6 +274,7 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
         diveplane::output::write_atomic(&manifest_path, &json).map_err(|e| io_err(&manifest_path, e))?;
     }
     let layout = layout_of(&manifest);
+    let fp = fingerprint_of(&manifest);
     let ids: Vec<u64> = (0..plan.total()).filter(|id| id % opts.shard.count == opts.shard.index).collect();
     let batches: Vec<&[u64]> = ids.chunks(plan.batch_size()).collect();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -278,10 +296,23 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
     for (b, batch) in batches.iter().enumerate() {
         let path = part_path(out, b);
         if path.exists() {
-            done += batch.len();
-            finished.fetch_add(batch.len(), Ordering::Relaxed);
-            report(finished.load(Ordering::Relaxed));
-            continue;
+            // A part is kept only if it is this sweep's, this batch's and intact; any other
+            // is run again, so no mix of files can give a missing or duplicated id.
+            match store::read_table_of(&path, &layout, &fp)
+                .map_err(|e| e.to_string())
+                .and_then(|rows| same_ids(&rows, batch).map_err(|p| format!("{}: {p}", path.display())))
+            {
+                Ok(()) => {
+                    done += batch.len();
+                    finished.fetch_add(batch.len(), Ordering::Relaxed);
+                    report(finished.load(Ordering::Relaxed));
+                    continue;
+                }
+                Err(problem) => {
+                    eprintln!("warning: {problem}; running batch {b} again");
+                    std::fs::remove_file(&path).map_err(|e| io_err(&path, e))?;
+                }
+            }
         }
         let stopped = opts.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst));
         if stopped || opts.stop_after_batches.is_some_and(|n| written >= n) {
@@ -300,11 +331,11 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
                 })
                 .collect()
         });
-        store::write_table(&path, &layout, &rows)?;
+        store::write_table(&path, &layout, &rows, &fp)?;
         written += 1;
         done += batch.len();
     }
-    finish(out, &manifest, &layout, batches.len(), opts.csv)
+    finish(out, &manifest, &layout, &batches, opts.csv)
 }
 
 /// Streams the parts into `runs.parquet` (one row group per part), optionally `runs.csv`,
@@ -313,11 +344,12 @@ fn finish(
     out: &Path,
     manifest: &Manifest,
     layout: &Layout,
-    parts: usize,
+    batches: &[&[u64]],
     csv: bool,
 ) -> Result<SweepSummary, SweepError> {
     let runs_path = out.join("runs.parquet");
-    let mut writer = store::TableWriter::create(&runs_path, layout)?;
+    let fp = fingerprint_of(manifest);
+    let mut writer = store::TableWriter::create(&runs_path, layout, &fp)?;
     // The CSV streams into a temporary file too: a million rows are far larger as text.
     let csv_path = out.join("runs.csv");
     let csv_tmp = out.join(format!(".runs.csv.tmp{}", std::process::id()));
@@ -329,8 +361,10 @@ fn finish(
     } else {
         None
     };
-    for b in 0..parts {
-        let rows = store::read_table(&part_path(out, b), layout)?;
+    for (b, batch) in batches.iter().enumerate() {
+        let path = part_path(out, b);
+        let rows = store::read_table_of(&path, layout, &fp)?;
+        same_ids(&rows, batch).map_err(|p| io_err(&path, p))?;
         writer.write(&rows)?;
         if let Some(w) = csv_writer.as_mut() {
             store::write_csv_rows(w, &rows).map_err(|e| io_err(&csv_tmp, e))?;
@@ -344,6 +378,7 @@ fn finish(
     }
     let summary = summarize_table(out, &manifest.name, layout)?;
     remove_temporaries(out)?;
+    remove_stray_parts(out, batches.len())?;
     Ok(summary)
 }
 
@@ -362,6 +397,23 @@ fn write_summary(out: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
     diveplane::output::write_atomic(&p, &json).map_err(|e| io_err(&p, e))
 }
 
+/// Removes files in `out/parts` that are no batch of this sweep (e.g. a copy of a part
+/// under another name): they were never read, and would confuse a reader of the folder.
+fn remove_stray_parts(out: &Path, parts: usize) -> Result<(), SweepError> {
+    let dir = out.join("parts");
+    let Ok(entries) = std::fs::read_dir(&dir) else { return Ok(()) };
+    let ours: std::collections::BTreeSet<PathBuf> = (0..parts).map(|b| part_path(out, b)).collect();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with("batch-") && name.ends_with(".parquet") && path.is_file() && !ours.contains(&path) {
+            eprintln!("warning: {}: not a batch of this sweep; removed", path.display());
+            std::fs::remove_file(&path).map_err(|e| io_err(&path, e))?;
+        }
+    }
+    Ok(())
+}
+
 /// Removes the temporaries an interrupted writer left in `out` and `out/parts` (hidden
 /// files with `.tmp` in their name): a finished sweep leaves none behind.
 fn remove_temporaries(out: &Path) -> Result<(), SweepError> {
@@ -378,14 +430,11 @@ fn remove_temporaries(out: &Path) -> Result<(), SweepError> {
     Ok(())
 }
 
-fn summarize(out: &Path, name: &str, layout: &Layout, rows: &[Row]) -> Result<SweepSummary, SweepError> {
-    let summary = SweepSummary::new(name, layout, rows);
-    write_summary(out, &summary)?;
-    Ok(summary)
-}
-
-/// Merges shard directories into `out`: checks that they come from one sweep and that
-/// every sample id appears exactly once, then writes `runs.parquet` and `summary.json`.
+/// Merges shard directories into `out`: checks that they come from one sweep, sharded one
+/// way, that every shard appears exactly once and that each table holds exactly its
+/// shard's runs (fingerprint, id range, checksum), then streams them in id order into
+/// `runs.parquet` (one row group at a time per shard, so memory does not grow with the
+/// sweep) and writes `summary.json`. A refused merge leaves no `runs.parquet`.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
     if dirs.is_empty() {
         return Err(SweepError::Options("sweep-merge needs at least one directory".into()));
@@ -397,13 +446,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
             hint: "choose another --out",
         });
     }
-    let mut first: Option<Manifest> = None;
-    let mut rows = Vec::new();
+    let mut shards: Vec<(Manifest, PathBuf)> = Vec::with_capacity(dirs.len());
     for d in dirs {
         let mp = d.join("sweep.json");
         let text = std::fs::read_to_string(&mp).map_err(|e| io_err(&mp, e))?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&mp, e))?;
-        if let Some(f) = &first {
+        if let Some((f, _)) = shards.first() {
             let same = Manifest { shard: f.shard, ..m.clone() } == *f;
             if !same {
                 return Err(SweepError::DifferentSweep {
@@ -411,38 +459,113 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
                     problem: format!("comes from a different sweep than {}", dirs[0].display()),
                 });
             }
+            if m.shard.count != f.shard.count {
+                return Err(SweepError::DifferentSweep {
+                    dir: d.clone(),
+                    problem: format!(
+                        "is shard {}/{}, but {} is one of {} shards",
+                        m.shard.index,
+                        m.shard.count,
+                        dirs[0].display(),
+                        f.shard.count
+                    ),
+                });
+            }
         }
-        let layout = layout_of(&m);
-        rows.extend(store::read_table(&d.join("runs.parquet"), &layout)?);
-        first.get_or_insert(m);
-    }
-    let m = first.expect("at least one directory");
-    rows.sort_by_key(|r| r.id);
-    let mut seen = vec![false; m.total as usize];
-    for r in &rows {
-        let slot = seen.get_mut(r.id as usize).ok_or(SweepError::Ids {
-            id: r.id,
-            total: m.total,
-            problem: "a sample id is out of range",
-        })?;
-        if *slot {
-            return Err(SweepError::Ids { id: r.id, total: m.total, problem: "a sample id appears more than once" });
+        if m.total > plan::MAX_RUNS || m.shard.count == 0 || m.shard.index >= m.shard.count || m.batch_size == 0 {
+            return Err(SweepError::DifferentSweep {
+                dir: d.clone(),
+                problem: format!(
+                    "sweep.json is not a valid manifest (total {}, shard {}/{}, batch size {}; at most {} runs)",
+                    m.total,
+                    m.shard.index,
+                    m.shard.count,
+                    m.batch_size,
+                    plan::MAX_RUNS
+                ),
+            });
         }
-        *slot = true;
+        shards.push((m, d.clone()));
     }
-    if let Some(missing) = seen.iter().position(|s| !s) {
-        return Err(SweepError::Ids { id: missing as u64, total: m.total, problem: "sample ids are missing, first" });
+    shards.sort_by_key(|(m, _)| m.shard.index);
+    let (m, _) = shards[0].clone();
+    let count = m.shard.count;
+    // Every shard exactly once: then the shards' ids are 0..total, each once.
+    if let Some(w) = shards.windows(2).find(|w| w[0].0.shard.index == w[1].0.shard.index) {
+        let id = w[0].0.shard.index;
+        return Err(SweepError::Ids { id, total: m.total, problem: "a sample id appears more than once" });
+    }
+    if let Some(missing) =
+        (0..count).zip(shards.iter().map(|s| s.0.shard.index).chain(std::iter::repeat(count))).find(|(i, k)| i != k)
+    {
+        if missing.0 < m.total {
+            return Err(SweepError::Ids { id: missing.0, total: m.total, problem: "sample ids are missing, first" });
+        }
     }
     let layout = layout_of(&m);
+    let runs: Vec<PathBuf> = shards.iter().map(|(_, d)| d.join("runs.parquet")).collect();
+    let mut readers = Vec::with_capacity(shards.len());
+    for ((shard, d), path) in shards.iter().zip(&runs) {
+        let reader = store::TableReader::open(path, &layout, &fingerprint_of(shard))?;
+        // Exactly this shard's ids, by the table's own record (the rows are checked against it
+        // as they stream): a table of another shard, or of a truncated or extended run, is
+        // refused here, by name.
+        let k = shard.shard.index;
+        let expected = if k < m.total { (m.total - k).div_ceil(count) } else { 0 };
+        let last = (expected > 0).then(|| k + (expected - 1) * count);
+        let rec = reader.record();
+        if rec.rows != expected || rec.first_id != (expected > 0).then_some(k) || rec.last_id != last {
+            return Err(SweepError::DifferentSweep {
+                dir: d.clone(),
+                problem: format!(
+                    "runs.parquet does not hold exactly the runs of shard {k}/{count} ({} rows)",
+                    rec.rows
+                ),
+            });
+        }
+        readers.push(reader);
+    }
+    let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
-    let mut writer = store::TableWriter::create(&out.join("runs.parquet"), &layout)?;
-    for chunk in rows.chunks(m.batch_size.max(1)) {
-        writer.write(chunk)?;
+    let merged = Manifest { shard: Shard { index: 0, count: 1 }, ..m };
+    let mut writer = store::TableWriter::create(&out.join("runs.parquet"), &layout, &fingerprint_of(&merged))?;
+    let streamed = (|| -> Result<(), SweepError> {
+        let mut chunk = Vec::with_capacity(merged.batch_size.min(1 << 16));
+        for id in 0..merged.total {
+            let shard = (id % count) as usize;
+            let row = readers[shard].next_row()?.filter(|r| r.id == id).ok_or_else(|| SweepError::DifferentSweep {
+                dir: shards[shard].1.clone(),
+                problem: format!("runs.parquet does not hold run {id} where its shard's runs put it"),
+            })?;
+            chunk.push(row);
+            if chunk.len() == merged.batch_size {
+                writer.write(&chunk)?;
+                chunk.clear();
+            }
+        }
+        if !chunk.is_empty() {
+            writer.write(&chunk)?;
+        }
+        for (reader, (_, d)) in readers.iter_mut().zip(&shards) {
+            if reader.next_row()?.is_some() {
+                return Err(SweepError::DifferentSweep {
+                    dir: d.clone(),
+                    problem: "runs.parquet holds more runs than its shard".into(),
+                });
+            }
+        }
+        Ok(())
+    })();
+    if let Err(e) = streamed {
+        writer.abandon();
+        if created {
+            let _ = std::fs::remove_dir(out);
+        }
+        return Err(e);
     }
     writer.finish()?;
-    let merged = Manifest { shard: Shard { index: 0, count: 1 }, ..m };
     let mp = out.join("sweep.json");
     let json = serde_json::to_vec_pretty(&merged).map_err(|e| io_err(&mp, e))?;
     diveplane::output::write_atomic(&mp, &json).map_err(|e| io_err(&mp, e))?;
-    summarize(out, &merged.name, &layout, &rows)
+    summarize_table(out, &merged.name, &layout)
 }

@@ -50,7 +50,7 @@ def test_unknown_field(repo, fig3):
 def test_nan_and_out_of_range_values(repo, fig3):
     with pytest.raises(DiveplaneError, match=r"field `controller.k1`: .*NaN"):
         from_dict(repo, changed(fig3.to_dict(), "controller", "k1", math.nan))
-    with pytest.raises(DiveplaneError, match=r"fig3_nominal.toml: field `command.lambda_c`: .*positive"):
+    with pytest.raises(DiveplaneError, match=r"fig3_nominal.toml: field `command.lambda_c`: -1 1/s is outside the plausible range \(0, 10\]"):
         fig3.with_({"command.lambda_c": -1.0})
     with pytest.raises(DiveplaneError, match=r"field `controller.lambda_0/lambda_1/lambda_2`: .*not Hurwitz"):
         fig3.with_(controller__lambda_2=-17.0)

@@ -138,7 +138,8 @@ def test_run_releases_the_gil(repo):
 
 
 def test_a_diverging_run_raises_simulation_error(repo):
-    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_nominal.toml").with_({"command.lambda_c": 20.0})
+    # Gains have no plausible range (a command as fast as lambda_c = 20 1/s is refused as input).
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_nominal.toml").with_({"controller.k1": 1e6})
     with pytest.raises(diveplane.SimulationError, match=r"diverged at t = .* theta_m"):
         s.run()
     assert issubclass(diveplane.SimulationError, diveplane.DiveplaneError)

@@ -37,6 +37,15 @@ impl std::fmt::Display for NamedState {
     }
 }
 
+/// `v` to 4 decimals, or in scientific notation when that would print dozens of digits.
+fn readable(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 1e4 {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
 /// Why a state left the model's range.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -45,7 +54,7 @@ pub enum Divergence {
     #[error("state is not finite")]
     NotFinite,
     /// |theta| reached the vehicle's validity limit theta_m.
-    #[error("|theta| = {theta:.4} rad reached the model limit theta_m = {limit} rad")]
+    #[error("|theta| = {} rad reached the model limit theta_m = {limit} rad", readable(*theta))]
     PitchLimit {
         /// |theta| (rad).
         theta: f64,

@@ -514,15 +514,10 @@ pub struct ParquetColumns<'a> {
 }
 
 impl<'a> ParquetColumns<'a> {
-    /// Opens `path`, checking that its columns are `layout`'s.
+    /// Opens `path`, checking that its columns are `layout`'s and that it has an integrity
+    /// record (its rows are not re-checked: it is the table this process just wrote).
     pub fn open(path: &'a Path, layout: &'a Layout) -> Result<Self, StoreError> {
-        let file = std::fs::File::open(path).map_err(|e| store_err(path, e))?;
-        let reader = SerializedFileReader::new(file).map_err(|e| store_err(path, e))?;
-        let names: Vec<String> =
-            reader.metadata().file_metadata().schema_descr().columns().iter().map(|c| c.name().to_string()).collect();
-        if names != layout.columns() {
-            return Err(store_err(path, "columns differ from this sweep's parameters and metrics"));
-        }
+        let (reader, _) = guarded(path, || open_with_record(path, layout))?;
         Ok(Self { path, layout, reader })
     }
 

@@ -441,7 +441,7 @@ impl OutputDir {
     }
 
     /// Removes the `.NAME.new-PID` and `.NAME.old-PID` folders that a killed `--force` run
-    /// left beside `target` (ours is already renamed in; the lock keeps any other writer out).
+    /// left beside `target`; called while `target` is locked, so no other writer has one.
     fn remove_stale_siblings(&self) {
         let Ok((parent, name)) = Self::split(&self.target) else { return };
         let Ok(entries) = std::fs::read_dir(&parent) else { return };
@@ -462,6 +462,9 @@ impl OutputDir {
             self.remove_stale_siblings();
             return Ok(());
         }
+        // While `target` is still locked: after the swap the lock is on the old folder's
+        // inode, and a second writer could already have a `.NAME.new-PID` of its own.
+        self.remove_stale_siblings();
         let (parent, name) = Self::split(&self.target)?;
         let old = parent.join(format!(".{name}.old-{}", std::process::id()));
         if old.exists() {
@@ -478,7 +481,6 @@ impl OutputDir {
             eprintln!("warning: {}: the replaced output could not be deleted: {e}", old.display());
         }
         self.lock.moved();
-        self.remove_stale_siblings();
         Ok(())
     }
 }

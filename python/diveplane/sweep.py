@@ -49,7 +49,8 @@ def sweep(
 
     Without ``out`` the sweep runs in a temporary folder that is removed afterwards. With
     ``out`` the folder keeps everything ``diveplane sweep --out`` writes (``runs.parquet``,
-    ``summary.json``, ``sweep.json``, ``parts/``); it must be new or empty unless ``resume``.
+    ``summary.json``, ``sweep.json``, ``parts/``); it must not hold another sweep's output unless ``resume``.
+    Unlike the CLI, Python does not lock ``out``: give each concurrent sweep its own folder.
 
     Ctrl-C (KeyboardInterrupt) stops the sweep after the batch in flight; with ``out`` every
     finished batch stays there, and ``resume=True`` continues from them.

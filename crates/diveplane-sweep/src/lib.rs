@@ -472,16 +472,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
                 });
             }
         }
-        if m.total > plan::MAX_RUNS || m.shard.count == 0 || m.shard.index >= m.shard.count || m.batch_size == 0 {
+        let batch_ok = (1..=plan::MAX_BATCH_SIZE).contains(&m.batch_size);
+        if m.total > plan::MAX_RUNS || m.shard.count == 0 || m.shard.index >= m.shard.count || !batch_ok {
             return Err(SweepError::DifferentSweep {
                 dir: d.clone(),
                 problem: format!(
-                    "sweep.json is not a valid manifest (total {}, shard {}/{}, batch size {}; at most {} runs)",
+                    "sweep.json is not a valid manifest (total {}, shard {}/{}, batch size {}; at most {} runs, batches of 1 to {})",
                     m.total,
                     m.shard.index,
                     m.shard.count,
                     m.batch_size,
-                    plan::MAX_RUNS
+                    plan::MAX_RUNS,
+                    plan::MAX_BATCH_SIZE
                 ),
             });
         }
@@ -492,8 +494,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
     let count = m.shard.count;
     // Every shard exactly once: then the shards' ids are 0..total, each once.
     if let Some(w) = shards.windows(2).find(|w| w[0].0.shard.index == w[1].0.shard.index) {
-        let id = w[0].0.shard.index;
-        return Err(SweepError::Ids { id, total: m.total, problem: "a sample id appears more than once" });
+        return Err(SweepError::DifferentSweep {
+            dir: w[1].1.clone(),
+            problem: format!(
+                "is shard {}/{count}, as {} is: its runs would appear more than once",
+                w[1].0.shard.index,
+                w[0].1.display()
+            ),
+        });
     }
     if let Some(missing) =
         (0..count).zip(shards.iter().map(|s| s.0.shard.index).chain(std::iter::repeat(count))).find(|(i, k)| i != k)

@@ -99,6 +99,8 @@ pub const SPECIAL_TARGETS: &[&str] = &["waves.amplitude_scale"];
 
 /// The most runs one sweep may hold (its ids, manifest and summary).
 pub const MAX_RUNS: u64 = 100_000_000;
+/// The largest batch: a batch's rows are held in memory (and a merge holds one batch).
+pub const MAX_BATCH_SIZE: usize = 1_000_000;
 
 /// A resolved random draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -229,8 +231,11 @@ impl Plan {
                 format!("samples x grid points exceeds the limit of {MAX_RUNS} runs per sweep (split it into sweeps)"),
             ));
         }
-        if file.batch_size.is_some_and(|b| b > 1_000_000) {
-            return Err(bad("batch_size".into(), "must be at most 1000000 (a batch is held in memory)".into()));
+        if file.batch_size.is_some_and(|b| b > MAX_BATCH_SIZE) {
+            return Err(bad(
+                "batch_size".into(),
+                format!("must be at most {MAX_BATCH_SIZE} (a batch is held in memory)"),
+            ));
         }
         Ok(Self { path: path.to_path_buf(), file, base_path, base, base_value, random, grids })
     }

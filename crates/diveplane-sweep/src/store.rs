@@ -288,6 +288,8 @@ impl TableWriter {
             self.writer.append_key_value_metadata(KeyValue::new(k.to_string(), v));
         }
         self.writer.close().map_err(|e| store_err(&p, e))?;
+        // On disk before it takes the name, as every output of write_atomic is.
+        std::fs::File::open(&self.tmp).and_then(|f| f.sync_all()).map_err(|e| store_err(&self.tmp, e))?;
         std::fs::rename(&self.tmp, &self.path).map_err(|e| store_err(&p, e))
     }
 }

@@ -310,13 +310,19 @@ pub fn read_table(path: &Path, layout: &Layout) -> Result<Vec<Row>, StoreError> 
 /// Reads a table as [`read_table`] does and also requires it to carry `fingerprint`.
 pub fn read_table_of(path: &Path, layout: &Layout, fingerprint: &str) -> Result<Vec<Row>, StoreError> {
     let (rows, rec) = read_checked(path, layout)?;
-    if rec.fingerprint != fingerprint {
-        return Err(store_err(
-            path,
-            format!("written by another sweep or shard (fingerprint {}, expected {fingerprint})", rec.fingerprint),
-        ));
-    }
+    same_fingerprint(path, &rec, fingerprint)?;
     Ok(rows)
+}
+
+/// The table was written by the sweep (and shard) whose fingerprint is `expected`.
+fn same_fingerprint(path: &Path, rec: &Integrity, expected: &str) -> Result<(), StoreError> {
+    if rec.fingerprint == expected {
+        return Ok(());
+    }
+    Err(store_err(
+        path,
+        format!("written by another sweep or shard (fingerprint {}, expected {expected})", rec.fingerprint),
+    ))
 }
 
 /// Runs a Parquet decode, turning a panic of the reader into an error of the file: parquet 53
@@ -418,15 +424,7 @@ impl<'a> TableReader<'a> {
     /// Opens `path`, which must carry `fingerprint`.
     pub fn open(path: &'a Path, layout: &'a Layout, fingerprint: &str) -> Result<Self, StoreError> {
         let (reader, record) = guarded(path, || open_with_record(path, layout))?;
-        if record.fingerprint != fingerprint {
-            return Err(store_err(
-                path,
-                format!(
-                    "written by another sweep or shard (fingerprint {}, expected {fingerprint})",
-                    record.fingerprint
-                ),
-            ));
-        }
+        same_fingerprint(path, &record, fingerprint)?;
         Ok(Self {
             path,
             layout,

@@ -6,7 +6,7 @@
 //! `cargo run --release -p diveplane-examples --example wave_rao [-- vehicles/physical.toml]`
 
 use diveplane::analysis::wave_response;
-use diveplane::disturbance::sea::{IrregularSea, RegularTrain, SeaBody, SeaState};
+use diveplane::disturbance::sea::{IrregularSea, SeaBody, SeaState};
 use diveplane::prelude::*;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -34,9 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for ratio in [20.0, 10.0, 5.0, 3.0, 2.0, 1.5, 1.0] {
                 let lambda: f64 = ratio * model.length;
                 let omega = (g * 2.0 * PI / lambda).sqrt();
-                let train = RegularTrain { height_m: 0.02, period_s: 2.0 * PI / omega, phase_rad: 0.0 };
-                let sea =
-                    SeaState { regular: Some(train), heading_deg: heading, mean_depth_m: 2.0, ..SeaState::default() };
+                let train = SeaState::regular(0.02, 2.0 * PI / omega);
+                let sea = SeaState { heading_deg: heading, mean_depth_m: 2.0, ..train };
                 let body = SeaBody { length_m: model.length, radius_m: radius, gravity_m_s2: g, speed_m_s: u };
                 let r = wave_response(&model, &IrregularSea::new(sea, body)?, 0.0)[0];
                 println!(
@@ -50,8 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     params.reference.speed.value = speed;
     let model = VehicleModel::new(&params);
     for tp in [3.0, 4.0] {
-        let train = RegularTrain { height_m: 0.02, period_s: tp, phase_rad: 0.0 };
-        let sea = SeaState { regular: Some(train), mean_depth_m: 2.0, ..SeaState::default() };
+        let sea = SeaState { mean_depth_m: 2.0, ..SeaState::regular(0.02, tp) };
         let body = SeaBody { length_m: model.length, radius_m: radius, gravity_m_s2: g, speed_m_s: speed };
         let r = wave_response(&model, &IrregularSea::new(sea, body)?, 0.0)[0];
         println!(

@@ -8,12 +8,41 @@ mod common;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// The three schemas: their heading in docs/formats.md and their source file.
-const SCHEMAS: [(&str, &str); 3] = [
-    ("Scenario file", "crates/diveplane/src/scenario/file.rs"),
-    ("Vehicle file", "crates/diveplane/src/vehicle/params.rs"),
-    ("Sweep file", "crates/diveplane-sweep/src/plan.rs"),
+/// The three schemas: their heading in docs/formats.md and the source files (or folders of
+/// them) that declare them: a law or a disturbance declares its own table.
+const SCHEMAS: [(&str, &[&str]); 3] = [
+    ("Scenario file", &["crates/diveplane/src/scenario/file.rs", "crates/diveplane/src/disturbance/"]),
+    ("Vehicle file", &["crates/diveplane/src/vehicle/params.rs"]),
+    ("Sweep file", &["crates/diveplane-sweep/src/plan.rs"]),
 ];
+
+/// The schema of `sources`: files, and the `.rs` files directly in folders.
+fn schema_of_all(sources: &[&str]) -> Schema {
+    let mut files = Vec::new();
+    for s in sources {
+        let p = common::root().join(s);
+        if p.is_dir() {
+            let mut here: Vec<PathBuf> = std::fs::read_dir(&p)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|f| f.extension().is_some_and(|x| x == "rs"))
+                .collect();
+            here.sort();
+            files.extend(here);
+        } else {
+            files.push(p);
+        }
+    }
+    let mut all = Schema::default();
+    for f in files {
+        let s = schema_of(&f);
+        all.fields.extend(s.fields);
+        all.tags.extend(s.tags);
+        all.variants.extend(s.variants);
+    }
+    assert!(!all.fields.is_empty(), "{sources:?}: no Deserialize fields found");
+    all
+}
 
 /// What a schema section of the doc holds: the documented keys (first backticked cell of each
 /// table row) and all of its text (for allowed values).
@@ -171,7 +200,6 @@ fn schema_of(path: &Path) -> Schema {
             }
         }
     }
-    assert!(!schema.fields.is_empty(), "{}: no Deserialize fields found", path.display());
     schema
 }
 
@@ -276,8 +304,9 @@ fn every_key_the_project_files_use_is_documented() {
 #[test]
 fn every_schema_field_is_documented_and_every_documented_key_is_in_the_schema() {
     let docs = doc_sections();
-    for (kind, source) in SCHEMAS {
-        let schema = schema_of(&common::root().join(source));
+    for (kind, sources) in SCHEMAS {
+        let schema = schema_of_all(sources);
+        let source = sources.join(", ");
         let section = &docs[kind];
         // A table-valued field is documented as the prefix of its keys.
         let parts: BTreeSet<&str> = section.keys.iter().flat_map(|k| k.split('.')).collect();

@@ -47,6 +47,7 @@ pub mod disturbance;
 pub mod foils;
 pub mod math;
 pub mod output;
+pub mod param;
 pub mod scenario;
 pub mod sim;
 pub mod vehicle;

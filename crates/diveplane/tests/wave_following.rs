@@ -3,7 +3,7 @@
 //! than itself, and stops following as the wavelength approaches its length.
 
 use diveplane::analysis::wave_response;
-use diveplane::disturbance::sea::{IrregularSea, RegularTrain, SeaBody, SeaState};
+use diveplane::disturbance::sea::{IrregularSea, SeaBody, SeaState};
 use diveplane::vehicle::{VehicleModel, VehicleParams};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -21,8 +21,12 @@ fn vehicle(speed: f64) -> (VehicleParams, VehicleModel) {
 /// A small regular wave of wavelength `lambda` (m) at `heading_deg`, 3 m below the surface.
 fn train(lambda: f64, heading_deg: f64, speed: f64) -> IrregularSea {
     let omega = (G * 2.0 * PI / lambda).sqrt();
-    let regular = RegularTrain { height_m: 0.002, period_s: 2.0 * PI / omega, phase_rad: 0.3 };
-    let sea = SeaState { regular: Some(regular), heading_deg, mean_depth_m: 3.0, ..SeaState::default() };
+    let sea = SeaState {
+        phase_deg: 0.3f64.to_degrees(),
+        heading_deg,
+        mean_depth_m: 3.0,
+        ..SeaState::regular(0.002, 2.0 * PI / omega)
+    };
     IrregularSea::new(sea, SeaBody { speed_m_s: speed, gravity_m_s2: G, ..SeaBody::default() }).unwrap()
 }
 

@@ -1,20 +1,23 @@
-//! Surface-wave disturbances: Eq. (2) and the Section C wave, behind a one-method trait
-//! so that other seas plug into the same closed loop.
-//!
-//! `f_d = F_d e^{-k z} sin(omega t + alpha_f)` (N), `m_d = M_d e^{-k z} sin(omega t + alpha_m)` [N m],
-//! `z'_f = W_f sin(omega t + alpha_w)` [m/s]. Eq. (2)'s cosine form is the same with the phase
-//! advanced by 90 deg. The force and moment enter Eq. (1) beside Z_δ δ and m_p, so they act
-//! through the mass matrix (d_1, d_2 of Eq. 5); z'_f enters the depth kinematics.
+//! Disturbances of the closed loop, behind one trait so that other seas plug into it:
+//! the paper's regular wave of Eq. (2) (Section C), linear seas in the relative-velocity
+//! formulation (docs/waves.md) and a steady vertical current. Each kind is one module
+//! holding its file spec, its checks and its run-time model; the [`registry!`] line below
+//! makes it selectable from a scenario file as `[disturbance] kind = "..."`, alone or
+//! composed with others of the same formulation (`[[disturbance]]`, [`Disturbances`]).
 
-pub mod sea;
+use crate::param::ParamError;
 use crate::vehicle::{FlowKinematics, Forcing};
+use std::fmt::Debug;
+
+pub use sea::SeaBody;
+pub use wave::{RegularWave, WaveDisturbance};
 
 /// A disturbance acting on the vehicle at time `t` (s) and depth `z` (m), in one of two
-/// readings: given loads (heave force N, pitch moment N m) and a vertical fluid velocity
-/// (m/s) added to the depth kinematics, the paper's reading of Eq. (2); or the incident
-/// flow, from which the plant computes its own loads (`vehicle::FlowKinematics`, the
-/// relative-velocity formulation of docs/waves.md), in which case the kinematic fluid
-/// velocity of the first is not used.
+/// readings ([`Formulation`]): given loads (heave force N, pitch moment N m) and a vertical
+/// fluid velocity (m/s) added to the depth kinematics, the paper's reading of Eq. (2); or
+/// the incident flow, from which the plant computes its own loads
+/// (`vehicle::FlowKinematics`), in which case the kinematic fluid velocity of the first is
+/// not used.
 pub trait Disturbance {
     /// (f_d, m_d, z'_f) at `t` and `z`, in the paper's reading.
     fn at(&self, t: f64, z: f64) -> Forcing<f64>;
@@ -30,6 +33,11 @@ pub trait Disturbance {
     fn breached(&self, _z: f64) -> Option<f64> {
         None
     }
+
+    /// What it is, in a few words with its main values, for titles and reports.
+    fn describe(&self) -> String {
+        "disturbance".into()
+    }
 }
 
 /// Calm water: no disturbance.
@@ -39,6 +47,9 @@ pub struct Calm;
 impl Disturbance for Calm {
     fn at(&self, _t: f64, _z: f64) -> Forcing<f64> {
         Forcing::default()
+    }
+    fn describe(&self) -> String {
+        "calm water".into()
     }
 }
 
@@ -52,142 +63,203 @@ impl<D: Disturbance> Disturbance for Option<D> {
     fn breached(&self, z: f64) -> Option<f64> {
         self.as_ref().and_then(|d| d.breached(z))
     }
-}
-
-/// A disturbance parameter outside its range; `field` is the scenario's field name.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{field} must be {requirement}, got {value}")]
-pub struct DisturbanceError {
-    /// The field.
-    pub field: &'static str,
-    /// What it must be.
-    pub requirement: &'static str,
-    /// Its value.
-    pub value: f64,
-}
-
-/// The parameters of a single-frequency wave (sine form, SI units, phases in rad).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RegularWave {
-    /// omega_o (rad/s) > 0.
-    pub frequency: f64,
-    /// Depth decay k (1/m) in e^{-k z}.
-    pub decay: f64,
-    /// F_d (N).
-    pub force_amplitude: f64,
-    /// alpha_f (rad).
-    pub force_phase: f64,
-    /// M_d (N m).
-    pub moment_amplitude: f64,
-    /// alpha_m (rad).
-    pub moment_phase: f64,
-    /// Fluid vertical velocity amplitude (m/s).
-    pub fluid_velocity_amplitude: f64,
-    /// Its phase (rad).
-    pub fluid_velocity_phase: f64,
-}
-
-impl Default for RegularWave {
-    /// The Section C wave of the paper.
-    fn default() -> Self {
-        Self {
-            frequency: 5.817,
-            decay: 0.1,
-            force_amplitude: 0.3075,
-            force_phase: -std::f64::consts::PI,
-            moment_amplitude: 0.3512,
-            moment_phase: 70f64.to_radians(),
-            fluid_velocity_amplitude: 0.03,
-            fluid_velocity_phase: 0.0,
-        }
+    fn describe(&self) -> String {
+        self.as_ref().map_or_else(|| Calm.describe(), Disturbance::describe)
     }
 }
 
-/// A validated single-frequency surface-wave disturbance.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WaveDisturbance {
-    wave: RegularWave,
-    /// (cos, sin) of the force, moment and fluid-velocity phases, so that an evaluation
-    /// takes one `sin_cos` of omega t.
-    phases: [(f64, f64); 3],
+/// How a disturbance reaches the plant; only disturbances of one formulation compose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// Given loads and a kinematic fluid velocity (the paper's reading of Eq. 2).
+    GivenLoads,
+    /// The incident flow; the plant computes its loads on the relative velocity.
+    IncidentFlow,
 }
 
-impl WaveDisturbance {
-    /// Checks the wave: a positive frequency, finite values.
-    pub fn new(wave: RegularWave) -> Result<Self, DisturbanceError> {
-        if !(wave.frequency > 0.0 && wave.frequency.is_finite()) {
-            return Err(DisturbanceError {
-                field: "frequency_rad_s",
-                requirement: "positive and finite",
-                value: wave.frequency,
-            });
+/// A disturbance's file spec: its checks against the body, and the model it builds.
+pub trait DisturbanceKind {
+    /// The run-time model.
+    type Built: Disturbance + Clone + Debug + Send + Sync + 'static;
+    /// How it reaches the plant.
+    fn formulation(&self) -> Formulation;
+    /// The depth of z = 0 below the mean free surface (m), for a disturbance that has one:
+    /// composed disturbances must agree on it.
+    fn surface_depth(&self) -> Option<f64> {
+        None
+    }
+    /// Checks the spec (fields named as in the file, below the table) and builds the model.
+    fn build(&self, body: &SeaBody) -> Result<Self::Built, ParamError>;
+}
+
+/// A built disturbance behind a pointer, as a scenario holds it.
+pub trait DynDisturbance: Disturbance + Debug + Send + Sync {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn DynDisturbance>;
+}
+
+impl<T: Disturbance + Clone + Debug + Send + Sync + 'static> DynDisturbance for T {
+    fn clone_box(&self) -> Box<dyn DynDisturbance> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn DynDisturbance> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// Declares the disturbance modules and the tagged [`DisturbanceSpec`] of scenario files:
+/// one line per kind, `module::Spec => Variant` (the `kind` is the variant in snake case).
+macro_rules! registry {
+    ($($(#[$doc:meta])* $module:ident :: $spec:ident => $variant:ident),* $(,)?) => {
+        $(pub mod $module;)*
+
+        /// One disturbance of a scenario file, chosen by its `kind`.
+        #[derive(Clone, Debug, serde::Deserialize, serde::Serialize)]
+        #[serde(tag = "kind", rename_all = "snake_case")]
+        pub enum DisturbanceSpec {
+            $($(#[$doc])* $variant($module::$spec),)*
         }
-        let fields = [
-            ("decay_per_m", wave.decay),
-            ("force_amplitude_n", wave.force_amplitude),
-            ("force_phase_deg", wave.force_phase),
-            ("moment_amplitude_nm", wave.moment_amplitude),
-            ("moment_phase_deg", wave.moment_phase),
-            ("fluid_velocity_amplitude_m_s", wave.fluid_velocity_amplitude),
-            ("fluid_velocity_phase_deg", wave.fluid_velocity_phase),
-        ];
-        for (field, value) in fields {
-            if !value.is_finite() {
-                return Err(DisturbanceError { field, requirement: "finite", value });
+
+        impl DisturbanceSpec {
+            fn formulation(&self) -> Formulation {
+                match self {
+                    $(Self::$variant(s) => s.formulation(),)*
+                }
+            }
+            fn surface_depth(&self) -> Option<f64> {
+                match self {
+                    $(Self::$variant(s) => s.surface_depth(),)*
+                }
+            }
+            /// Checks the spec and builds its model.
+            pub fn build(&self, body: &SeaBody) -> Result<Box<dyn DynDisturbance>, ParamError> {
+                Ok(match self {
+                    $(Self::$variant(s) => Box::new(s.build(body)?),)*
+                })
             }
         }
-        Ok(Self::from_valid(wave))
+    };
+}
+
+registry! {
+    /// One regular wave in the paper's reading of Eq. (2) (`kind = "wave"`, or `[waves]`).
+    wave::WaveSpec => Wave,
+    /// A JONSWAP sea or one regular train in the relative-velocity formulation
+    /// (`kind = "sea"`, or `[sea]`).
+    sea::SeaState => Sea,
+    /// A steady vertical current (`kind = "current"`).
+    current::SteadyCurrent => Current,
+}
+
+/// Why a list of disturbances does not compose: `index` is the offending entry.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{problem}")]
+pub struct CompositionError {
+    /// The entry (0-based) that conflicts with an earlier one.
+    pub index: usize,
+    /// What conflicts.
+    pub problem: String,
+}
+
+/// Several disturbances acting at once, their loads and flows summed (linear waves and
+/// currents superpose); none is calm water. Built by [`Disturbances::build`].
+#[derive(Clone, Debug, Default)]
+pub struct Disturbances(Vec<Box<dyn DynDisturbance>>);
+
+impl Disturbances {
+    /// Calm water.
+    pub fn calm() -> Self {
+        Self::default()
     }
 
-    fn from_valid(wave: RegularWave) -> Self {
-        let cs = |a: f64| (a.cos(), a.sin());
-        let phases = [cs(wave.force_phase), cs(wave.moment_phase), cs(wave.fluid_velocity_phase)];
-        Self { wave, phases }
+    /// Checks that `specs` compose (one formulation; one free surface) and builds them.
+    /// Errors carry the entry's index.
+    pub fn build(specs: &[DisturbanceSpec], body: &SeaBody) -> Result<Self, (usize, DisturbanceBuildError)> {
+        for (i, s) in specs.iter().enumerate().skip(1) {
+            let first = &specs[0];
+            if s.formulation() != first.formulation() {
+                let e = CompositionError {
+                    index: i,
+                    problem: "a disturbance in the paper's reading of Eq. (2) (kind = \"wave\") gives its loads directly and does not compose with one in the relative-velocity formulation (docs/waves.md)".into(),
+                };
+                return Err((i, e.into()));
+            }
+            let mut depths = specs[..i].iter().rev().filter_map(DisturbanceSpec::surface_depth);
+            if let (Some(d), Some(earlier)) = (s.surface_depth(), depths.next()) {
+                if d != earlier {
+                    let problem = format!("mean_depth_m = {d} m, but an earlier entry puts the vehicle {earlier} m below the same surface");
+                    return Err((i, CompositionError { index: i, problem }.into()));
+                }
+            }
+        }
+        let built = specs.iter().enumerate().map(|(i, s)| s.build(body).map_err(|e| (i, e.into())));
+        Ok(Self(built.collect::<Result<_, _>>()?))
     }
 
-    /// The Section C wave of the paper.
-    pub fn paper_section_c() -> Self {
-        Self::from_valid(RegularWave::default())
+    /// A single built disturbance.
+    pub fn one(d: impl DynDisturbance + 'static) -> Self {
+        Self(vec![Box::new(d)])
     }
 
-    /// The wave's parameters.
-    pub fn params(&self) -> &RegularWave {
-        &self.wave
+    /// Whether there is any disturbance.
+    pub fn is_some(&self) -> bool {
+        !self.0.is_empty()
+    }
+
+    /// The disturbances, in file order.
+    pub fn parts(&self) -> &[Box<dyn DynDisturbance>] {
+        &self.0
     }
 }
 
-impl Disturbance for WaveDisturbance {
+/// Why one entry of a disturbance list could not be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DisturbanceBuildError {
+    /// A field of the entry.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The entry conflicts with an earlier one.
+    #[error(transparent)]
+    Composition(#[from] CompositionError),
+}
+
+impl Disturbance for Disturbances {
     fn at(&self, t: f64, z: f64) -> Forcing<f64> {
-        let w = &self.wave;
-        let decay = (-w.decay * z).exp();
-        let (s, c) = (w.frequency * t).sin_cos();
-        // sin(omega t + alpha) = sin(omega t) cos(alpha) + cos(omega t) sin(alpha).
-        let wave = |(ca, sa): (f64, f64)| s * ca + c * sa;
-        Forcing {
-            heave: w.force_amplitude * decay * wave(self.phases[0]),
-            pitch: w.moment_amplitude * decay * wave(self.phases[1]),
-            zdot_fluid: w.fluid_velocity_amplitude * wave(self.phases[2]),
+        // A single disturbance is returned as it is (no sum with a zero, which would turn -0 into 0).
+        match self.0.as_slice() {
+            [] => Forcing::default(),
+            [one] => one.at(t, z),
+            [first, rest @ ..] => rest.iter().fold(first.at(t, z), |f, d| {
+                let g = d.at(t, z);
+                Forcing { heave: f.heave + g.heave, pitch: f.pitch + g.pitch, zdot_fluid: f.zdot_fluid + g.zdot_fluid }
+            }),
         }
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+    fn flow(&self, t: f64, z: f64) -> Option<FlowKinematics> {
+        let mut flows = self.0.iter().filter_map(|d| d.flow(t, z));
+        let first = flows.next()?;
+        Some(flows.fold(first, |f, g| FlowKinematics {
+            w: f.w + g.w,
+            q: f.q + g.q,
+            w_rate_local: f.w_rate_local + g.w_rate_local,
+            q_rate_local: f.q_rate_local + g.q_rate_local,
+            w_rate_body: f.w_rate_body + g.w_rate_body,
+            q_rate_body: f.q_rate_body + g.q_rate_body,
+        }))
+    }
 
-    #[test]
-    fn the_wave_is_the_sine_of_eq_2_with_its_decay() {
-        let d = WaveDisturbance::paper_section_c();
-        let w = RegularWave::default();
-        for (t, z) in [(0.0, 0.0), (0.37, 1.0), (12.9, 4.0), (39.99, -0.5)] {
-            let f = d.at(t, z);
-            let decay = (-w.decay * z).exp();
-            let expect = |amp: f64, phase: f64, dec: f64| amp * dec * (w.frequency * t + phase).sin();
-            assert!((f.heave - expect(w.force_amplitude, w.force_phase, decay)).abs() < 1e-14);
-            assert!((f.pitch - expect(w.moment_amplitude, w.moment_phase, decay)).abs() < 1e-14);
-            assert!((f.zdot_fluid - expect(w.fluid_velocity_amplitude, w.fluid_velocity_phase, 1.0)).abs() < 1e-14);
+    fn breached(&self, z: f64) -> Option<f64> {
+        self.0.iter().find_map(|d| d.breached(z))
+    }
+
+    fn describe(&self) -> String {
+        if self.0.is_empty() {
+            return Calm.describe();
         }
-        let bad = RegularWave { frequency: 0.0, ..w };
-        assert_eq!(WaveDisturbance::new(bad).unwrap_err().field, "frequency_rad_s");
+        self.0.iter().map(|d| d.describe()).collect::<Vec<_>>().join(" + ")
     }
 }

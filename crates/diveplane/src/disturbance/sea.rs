@@ -40,7 +40,9 @@
 //! (one `Vec`), so [`Disturbance::flow`] allocates nothing; it costs one `exp` and one
 //! `sin_cos` per component.
 
-use super::{Disturbance, DisturbanceError};
+use super::{Disturbance, DisturbanceKind, Formulation};
+use crate::param::{check, ParamError};
+use serde::{Deserialize, Serialize};
 use crate::vehicle::{FlowKinematics, Forcing};
 use std::f64::consts::PI;
 
@@ -56,7 +58,7 @@ pub const MAX_KR: f64 = 0.3;
 /// Steepest regular wave, H / lambda (Michell's limit for a deep-water Stokes wave, 0.142).
 pub const MAX_REGULAR_STEEPNESS: f64 = 1.0 / 7.0;
 
-/// A regular wave train (linear, deep water).
+/// A regular wave train (linear, deep water), as [`SeaState`] gives it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RegularTrain {
     /// Wave height H = 2 a (m) > 0.
@@ -67,40 +69,107 @@ pub struct RegularTrain {
     pub phase_rad: f64,
 }
 
-/// The sea state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The wave spectrum of a sea.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SpectrumKind {
+    /// JONSWAP from `hs_m`, `tp_s`, `gamma`, sampled by `components` with `seed`.
+    #[default]
+    Jonswap,
+    /// One regular wave of `height_m` and `period_s`.
+    Regular,
+}
+
+/// The sea state, as a scenario file gives it (`kind = "sea"`, or `[sea]`): an irregular
+/// JONSWAP sea, or one regular train. Every field has a default, so a sweep may set any
+/// one of them.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct SeaState {
-    /// Significant wave height Hs (m), in (0, 20); default 0.5.
+    /// `"jonswap"` (default) or `"regular"` (one train of `height_m` and `period_s`).
+    pub spectrum: SpectrumKind,
+    /// Significant wave height Hs (m), in (0, 20); default 0.5 (JONSWAP).
     pub hs_m: f64,
-    /// Peak period T_p (s), in [2, 25]; default 4.
+    /// Peak period T_p (s), in [2, 25]; default 4 (JONSWAP).
     pub tp_s: f64,
-    /// Peak enhancement gamma (-), in [1, 7]; 1 is Pierson-Moskowitz; default 3.3.
+    /// Peak enhancement gamma (-), in [1, 7]; 1 is Pierson-Moskowitz; default 3.3 (JONSWAP).
     pub gamma: f64,
-    /// Number of components, in 1..=2048; default 256.
+    /// Number of components, in 1..=2048; default 256 (JONSWAP).
     pub components: usize,
-    /// Seed of the random phases; default 1.
+    /// Seed of the random phases; default 1 (JONSWAP).
     pub seed: u64,
+    /// Wave height H (m) of a regular train; required with `spectrum = "regular"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// Wave period T (s, earth frame) of a regular train; required with `spectrum = "regular"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub period_s: Option<f64>,
+    /// Phase (deg) of a regular train's fluid velocity at the centre; default 0.
+    pub phase_deg: f64,
     /// Heading of the vehicle relative to the wave direction (deg), finite; 0 following,
     /// 180 head sea; default 180.
     pub heading_deg: f64,
     /// Depth below the mean surface of the vehicle at z = 0 (m), >= 0; default 2.
     pub mean_depth_m: f64,
-    /// One regular wave instead of the spectrum (the spectral fields are then unused).
-    pub regular: Option<RegularTrain>,
 }
 
 impl Default for SeaState {
     fn default() -> Self {
         Self {
+            spectrum: SpectrumKind::Jonswap,
             hs_m: 0.5,
             tp_s: 4.0,
             gamma: 3.3,
             components: 256,
             seed: 1,
+            height_m: None,
+            period_s: None,
+            phase_deg: 0.0,
             heading_deg: 180.0,
             mean_depth_m: 2.0,
-            regular: None,
         }
+    }
+}
+
+impl SeaState {
+    /// One regular train of height `height_m` (m) and period `period_s` (s), phase 0, with
+    /// the other defaults.
+    pub fn regular(height_m: f64, period_s: f64) -> Self {
+        Self { spectrum: SpectrumKind::Regular, height_m: Some(height_m), period_s: Some(period_s), ..Self::default() }
+    }
+
+    /// The regular train, if the spectrum is `"regular"`; refuses the fields of the other kind.
+    pub fn regular_train(&self) -> Result<Option<RegularTrain>, ParamError> {
+        match (self.spectrum, self.height_m, self.period_s) {
+            (SpectrumKind::Jonswap, None, None) => Ok(None),
+            (SpectrumKind::Jonswap, h, _) => Err(ParamError::new(
+                if h.is_some() { "height_m" } else { "period_s" },
+                "is for spectrum = \"regular\"; a JONSWAP sea takes hs_m and tp_s",
+            )),
+            (SpectrumKind::Regular, Some(height_m), Some(period_s)) => {
+                Ok(Some(RegularTrain { height_m, period_s, phase_rad: self.phase_deg.to_radians() }))
+            }
+            (SpectrumKind::Regular, h, _) => Err(ParamError::new(
+                if h.is_none() { "height_m" } else { "period_s" },
+                "is required with spectrum = \"regular\"",
+            )),
+        }
+    }
+}
+
+impl DisturbanceKind for SeaState {
+    type Built = IrregularSea;
+
+    fn formulation(&self) -> Formulation {
+        Formulation::IncidentFlow
+    }
+
+    fn surface_depth(&self) -> Option<f64> {
+        Some(self.mean_depth_m)
+    }
+
+    fn build(&self, body: &SeaBody) -> Result<IrregularSea, ParamError> {
+        IrregularSea::new(*self, *body)
     }
 }
 
@@ -199,17 +268,9 @@ pub struct IrregularSea {
     components: Vec<Component>,
 }
 
-fn check(field: &'static str, ok: bool, requirement: &'static str, value: f64) -> Result<(), DisturbanceError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(DisturbanceError { field, requirement, value })
-    }
-}
-
 impl IrregularSea {
     /// Validates the sea and the body and precomputes the components.
-    pub fn new(sea: SeaState, body: SeaBody) -> Result<Self, DisturbanceError> {
+    pub fn new(sea: SeaState, body: SeaBody) -> Result<Self, ParamError> {
         check("hs_m", sea.hs_m > 0.0 && sea.hs_m < 20.0, "in (0, 20) m", sea.hs_m)?;
         check("tp_s", (2.0..=25.0).contains(&sea.tp_s), "in [2, 25] s", sea.tp_s)?;
         check("gamma", (1.0..=7.0).contains(&sea.gamma), "in [1, 7]", sea.gamma)?;
@@ -226,7 +287,7 @@ impl IrregularSea {
         let r = body.radius_m;
         // (omega, amplitude, phase) of each component, and the largest crest the body must
         // stay below.
-        let (waves, crest): (Vec<(f64, f64, f64)>, f64) = match sea.regular {
+        let (waves, crest): (Vec<(f64, f64, f64)>, f64) = match sea.regular_train()? {
             Some(train) => {
                 check("height_m", pos(train.height_m), "positive and finite", train.height_m)?;
                 check("period_s", pos(train.period_s), "positive and finite", train.period_s)?;
@@ -391,6 +452,21 @@ impl Disturbance for IrregularSea {
     /// No given loads: the plant computes them from [`Disturbance::flow`].
     fn at(&self, _t: f64, _z: f64) -> Forcing<f64> {
         Forcing::default()
+    }
+
+    fn describe(&self) -> String {
+        let s = &self.sea;
+        let heading = if s.heading_deg == 180.0 {
+            "head sea".to_string()
+        } else if s.heading_deg == 0.0 {
+            "following sea".to_string()
+        } else {
+            format!("heading {} deg", s.heading_deg)
+        };
+        match (s.spectrum, s.height_m, s.period_s) {
+            (SpectrumKind::Regular, Some(h), Some(t)) => format!("regular sea H {h} m, T {t} s, {heading}"),
+            _ => format!("JONSWAP Hs {} m, Tp {} s, {heading}", s.hs_m, s.tp_s),
+        }
     }
 
     fn flow(&self, t: f64, z: f64) -> Option<FlowKinematics> {

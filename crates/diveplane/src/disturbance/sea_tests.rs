@@ -138,8 +138,7 @@ fn a_short_body_sees_the_point_velocity_and_beam_seas_no_gradient() {
 
 #[test]
 fn a_regular_train_is_one_component_with_its_phase() {
-    let train = RegularTrain { height_m: 0.1, period_s: 2.2, phase_rad: 0.0 };
-    let sea = SeaState { regular: Some(train), mean_depth_m: 1.0, ..SeaState::default() };
+    let sea = SeaState { mean_depth_m: 1.0, ..SeaState::regular(0.1, 2.2) };
     let s = IrregularSea::new(sea, SeaBody::default()).unwrap();
     assert_eq!(s.len(), 1);
     let c = s.components[0];
@@ -173,17 +172,18 @@ fn bad_inputs_are_refused_with_their_field() {
     // Steeper than DNV's limit (Hs 2 m at Tp 2 s: Hs/lambda_p = 0.32), and above the troughs.
     assert_eq!(field(SeaState { hs_m: 2.0, tp_s: 2.0, mean_depth_m: 5.0, ..d }, b), "hs_m");
     assert_eq!(field(SeaState { hs_m: 3.0, tp_s: 10.0, ..d }, b), "mean_depth_m");
-    let train = |h: f64, t: f64| SeaState {
-        regular: Some(RegularTrain { height_m: h, period_s: t, phase_rad: 0.0 }),
-        mean_depth_m: 3.0,
-        ..d
-    };
+    let train = |h: f64, t: f64| SeaState { mean_depth_m: 3.0, ..SeaState::regular(h, t) };
     // A 0.3 s wave is 0.14 m long: 3 radii, too short for strip loads.
     assert_eq!(field(train(0.01, 0.3), b), "period_s");
     // H = 0.6 m on a 1.5 s wave (lambda 3.5 m) breaks.
     assert_eq!(field(train(0.6, 1.5), b), "height_m");
     assert_eq!(field(train(0.0, 2.0), b), "height_m");
     assert!(IrregularSea::new(train(0.1, 2.0), b).is_ok());
+    // A regular train's fields need spectrum = "regular", and it needs both of them.
+    assert_eq!(field(SeaState { height_m: Some(0.1), ..d }, b), "height_m");
+    assert_eq!(field(SeaState { period_s: Some(2.0), ..d }, b), "period_s");
+    assert_eq!(field(SeaState { period_s: None, ..train(0.1, 2.0) }, b), "period_s");
+    assert_eq!(field(SeaState { height_m: None, ..train(0.1, 2.0) }, b), "height_m");
     assert!((max_sea_steepness(4.0) - 0.1).abs() < 1e-15);
     assert!((max_sea_steepness(20.0) - 1.0 / 15.0).abs() < 1e-15);
 }

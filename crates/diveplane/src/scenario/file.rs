@@ -5,6 +5,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use crate::disturbance::sea::SeaState;
+use crate::disturbance::wave::WaveSpec;
+
 /// A whole scenario file.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -23,12 +26,18 @@ pub struct ScenarioFile {
     /// Initial plant state (defaults to rest at the surface origin).
     #[serde(default)]
     pub initial: InitialSpec,
-    /// Optional surface waves.
-    #[serde(default)]
+    /// One regular wave in the paper's reading of Eq. (2): shorthand for a
+    /// `[disturbance]` of `kind = "wave"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub waves: Option<WaveSpec>,
-    /// Optional irregular sea (instead of `[waves]`).
-    #[serde(default)]
-    pub sea: Option<SeaSpec>,
+    /// A sea in the relative-velocity formulation: shorthand for a `[disturbance]` of
+    /// `kind = "sea"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea: Option<SeaState>,
+    /// Disturbances by kind: one `[disturbance]` table, or several `[[disturbance]]`
+    /// composed (`crate::disturbance`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<super::disturbance::DisturbanceList>,
     /// The flapping foils (combined controller only).
     #[serde(default)]
     pub foils: Option<FoilsSpec>,
@@ -308,68 +317,6 @@ fn default_lqi_camber() -> f64 {
     0.04
 }
 
-/// Linear waves in the relative-velocity formulation (`crate::disturbance::sea`,
-/// docs/waves.md): an irregular JONSWAP sea, or one regular train; every field has a
-/// default, so a sweep may set any one of them.
-#[derive(Clone, Debug, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SeaSpec {
-    /// `"jonswap"` (default) or `"regular"` (one train of `height_m` and `period_s`).
-    pub spectrum: SpectrumKind,
-    /// Significant wave height (m), in (0, 20) (JONSWAP).
-    pub hs_m: f64,
-    /// Peak period (s), in [2, 25] (JONSWAP).
-    pub tp_s: f64,
-    /// Peak enhancement, in [1, 7] (1: Pierson-Moskowitz) (JONSWAP).
-    pub gamma: f64,
-    /// Number of components, 1..=2048 (JONSWAP).
-    pub components: usize,
-    /// Seed of the random phases (JONSWAP).
-    pub seed: u64,
-    /// Wave height H (m) of a regular train; required with `spectrum = "regular"`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub height_m: Option<f64>,
-    /// Wave period T (s, earth frame) of a regular train; required with `spectrum = "regular"`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub period_s: Option<f64>,
-    /// Phase (deg) of a regular train's fluid velocity at the centre (default 0).
-    pub phase_deg: f64,
-    /// Heading relative to the waves (deg): 0 following, 180 head sea.
-    pub heading_deg: f64,
-    /// Depth of z = 0 below the mean surface (m).
-    pub mean_depth_m: f64,
-}
-
-/// The wave spectrum of a `[sea]`.
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum SpectrumKind {
-    /// JONSWAP from `hs_m`, `tp_s`, `gamma`, sampled by `components` with `seed`.
-    #[default]
-    Jonswap,
-    /// One regular wave of `height_m` and `period_s`.
-    Regular,
-}
-
-impl Default for SeaSpec {
-    fn default() -> Self {
-        let s = crate::disturbance::sea::SeaState::default();
-        Self {
-            spectrum: SpectrumKind::Jonswap,
-            hs_m: s.hs_m,
-            tp_s: s.tp_s,
-            gamma: s.gamma,
-            components: s.components,
-            seed: s.seed,
-            height_m: None,
-            period_s: None,
-            phase_deg: 0.0,
-            heading_deg: s.heading_deg,
-            mean_depth_m: s.mean_depth_m,
-        }
-    }
-}
-
 /// The combined dorsal + caudal controller.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -507,28 +454,6 @@ pub struct InitialSpec {
     /// theta(0) (rad).
     #[serde(default)]
     pub theta_rad: f64,
-}
-
-/// A surface wave (Eq. 2, Section C), sine form.
-#[derive(Clone, Debug, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct WaveSpec {
-    /// omega_o [rad/s].
-    pub frequency_rad_s: f64,
-    /// k in e^{-k z} [1/m].
-    pub decay_per_m: f64,
-    /// F_d (N).
-    pub force_amplitude_n: f64,
-    /// Phase of f_d (deg).
-    pub force_phase_deg: f64,
-    /// M_d [N m].
-    pub moment_amplitude_nm: f64,
-    /// Phase of m_d (deg).
-    pub moment_phase_deg: f64,
-    /// Amplitude of z'_f [m/s].
-    pub fluid_velocity_amplitude_m_s: f64,
-    /// Phase of z'_f (deg).
-    pub fluid_velocity_phase_deg: f64,
 }
 
 /// How the plant differs from the nominal vehicle.

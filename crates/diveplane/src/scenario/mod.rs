@@ -1,9 +1,10 @@
-//! Scenarios: a file names a vehicle, a command, the laws, waves, foils, actuator limits,
+//! Scenarios: a file names a vehicle, a command, the laws, disturbances, foils, actuator limits,
 //! a plant perturbation and integrator settings; [`Scenario::load`] validates all of it
 //! and builds the one closed loop of [`crate::sim::ClosedLoop`], and [`Scenario::run`]
 //! simulates it.
 
 mod baselines;
+pub mod disturbance;
 mod file;
 mod laws;
 mod metrics;
@@ -19,8 +20,7 @@ use crate::control::{
     AdaptivePredictive, AdaptiveSliding, CommandGenerator, ControlError, DorsalOnlyController, DorsalOnlyGains,
     GovernorSettings, HeldFoils, PredictiveSettings, ReferenceGovernor, SlidingGains, Switching,
 };
-use crate::disturbance::sea::{IrregularSea, RegularTrain, SeaBody, SeaState};
-use crate::disturbance::{Disturbance, RegularWave, WaveDisturbance};
+use crate::disturbance::Disturbances;
 use crate::foils::{FoilCoefficientModel, FoilPair, FoilSettings};
 use crate::sim::{ClosedLoop, CycleLog, DormandPrince, LoopRun, PitchSetpoint, Rk4, Sample, Sampling, SimError};
 use crate::sim::{StepStats, Stepper, Tolerances};
@@ -43,11 +43,6 @@ pub const MAX_COMMAND_RATE: f64 = 10.0;
 /// resolved by the step, or the first steps diverge numerically rather than physically.
 pub const MAX_COMMAND_STEP: f64 = 0.5;
 
-/// The fastest regular wave (rad/s): a 0.13 s period, shorter than any wave whose motion
-/// reaches a vehicle below the surface (ocean waves are 0.05-3 Hz); faster ones only make
-/// an adaptive integrator crawl to its step budget.
-pub const MAX_WAVE_FREQUENCY: f64 = 50.0;
-
 /// The largest damping ratio zeta_r of the second-order command: beyond it the command
 /// is so slow (time constant 2 zeta / omega) that it is no manoeuvre.
 pub const MAX_ZETA: f64 = 10.0;
@@ -65,7 +60,7 @@ pub enum Integrator {
 }
 
 /// The closed loop every scenario runs.
-pub type ScenarioLoop = ClosedLoop<ScenarioDepthLaw, ScenarioPitchLaw, ScenarioDisturbance>;
+pub type ScenarioLoop = ClosedLoop<ScenarioDepthLaw, ScenarioPitchLaw, Disturbances>;
 
 /// Runs a scenario loop with its state count: plant 4, camber actuator 0-1, depth law 1-5,
 /// command model 2 or 4.
@@ -82,46 +77,6 @@ where
         12 => l.run::<St, 12>(stepper, x0, s),
         13 => l.run::<St, 13>(stepper, x0, s),
         _ => l.run::<St, 14>(stepper, x0, s),
-    }
-}
-
-/// The disturbances a scenario file can name.
-#[derive(Clone, Debug)]
-pub enum ScenarioDisturbance {
-    /// Calm water.
-    Calm,
-    /// One regular wave (`[waves]`, Eq. 2).
-    Wave(WaveDisturbance),
-    /// An irregular sea (`[sea]`).
-    Sea(Box<IrregularSea>),
-}
-
-impl ScenarioDisturbance {
-    /// Whether there is any disturbance.
-    pub fn is_some(&self) -> bool {
-        !matches!(self, Self::Calm)
-    }
-}
-
-impl Disturbance for ScenarioDisturbance {
-    fn at(&self, t: f64, z: f64) -> crate::vehicle::Forcing<f64> {
-        match self {
-            Self::Calm => Default::default(),
-            Self::Wave(w) => w.at(t, z),
-            Self::Sea(s) => s.at(t, z),
-        }
-    }
-    fn flow(&self, t: f64, z: f64) -> Option<crate::vehicle::FlowKinematics> {
-        match self {
-            Self::Sea(s) => s.flow(t, z),
-            _ => None,
-        }
-    }
-    fn breached(&self, z: f64) -> Option<f64> {
-        match self {
-            Self::Sea(s) => s.breached(z),
-            _ => None,
-        }
     }
 }
 
@@ -275,18 +230,7 @@ impl Scenario {
                 target_depth: target_depth_m,
             },
         };
-        let disturbance = match (&file.waves, &file.sea) {
-            (Some(_), Some(_)) => {
-                return Err(ConfigError::invalid(
-                    path,
-                    "sea",
-                    "give [waves] (one wave) or [sea] (an irregular sea), not both",
-                ))
-            }
-            (Some(w), None) => ScenarioDisturbance::Wave(Self::build_waves(path, w)?),
-            (None, Some(s)) => ScenarioDisturbance::Sea(Box::new(Self::build_sea(path, s, &nominal)?)),
-            (None, None) => ScenarioDisturbance::Calm,
-        };
+        let disturbance = disturbance::build(path, &file, &nominal)?;
         let camber = Self::camber_actuator(path, &vehicle_path, &file, &nominal, &plant_model)?;
         let mut pitch_model = None;
         let (depth, foils) = match &file.controller {
@@ -626,7 +570,7 @@ impl Scenario {
                 .with_camber_actuator(lag_only)
                 .and_then(|l| l.with_command(command))
                 .map_err(|e| control_error(path, "command", e))?
-                .with_disturbance(ScenarioDisturbance::Calm);
+                .with_disturbance(Disturbances::calm());
             let sampling = Sampling { t_end: horizon, dt: period };
             let stepper = Rk4::new((period / 10.0).min(2e-3));
             let run = run_sized(&probe_loop, stepper, [0.0; 4], sampling);
@@ -710,71 +654,6 @@ impl Scenario {
             "tip_acceleration_max" => ConfigError::invalid(vehicle_path, "foils.tip_acceleration_max", e.problem),
             field => ConfigError::invalid(path, format!("foils.{field}"), e.problem),
         })
-    }
-
-    fn build_sea(path: &Path, s: &SeaSpec, vehicle: &VehicleParams) -> Result<IrregularSea, ConfigError> {
-        let regular = match (s.spectrum, s.height_m, s.period_s) {
-            (SpectrumKind::Jonswap, None, None) => None,
-            (SpectrumKind::Jonswap, h, _) => {
-                let field = if h.is_some() { "sea.height_m" } else { "sea.period_s" };
-                return Err(ConfigError::invalid(
-                    path,
-                    field,
-                    "is for spectrum = \"regular\"; a JONSWAP sea takes hs_m and tp_s",
-                ));
-            }
-            (SpectrumKind::Regular, Some(height_m), Some(period_s)) => {
-                Some(RegularTrain { height_m, period_s, phase_rad: s.phase_deg.to_radians() })
-            }
-            (SpectrumKind::Regular, h, _) => {
-                let field = if h.is_none() { "sea.height_m" } else { "sea.period_s" };
-                return Err(ConfigError::invalid(path, field, "is required with spectrum = \"regular\""));
-            }
-        };
-        let state = SeaState {
-            hs_m: s.hs_m,
-            tp_s: s.tp_s,
-            gamma: s.gamma,
-            components: s.components,
-            seed: s.seed,
-            heading_deg: s.heading_deg,
-            mean_depth_m: s.mean_depth_m,
-            regular,
-        };
-        let r = &vehicle.reference;
-        let radius = vehicle.crossflow.breadth.as_ref().map_or(SeaBody::default().radius_m, |b| 0.5 * b.value);
-        let body = SeaBody {
-            length_m: r.length.value,
-            radius_m: radius,
-            gravity_m_s2: r.gravity.value,
-            speed_m_s: r.speed.value,
-        };
-        IrregularSea::new(state, body)
-            .map_err(|e| ConfigError::invalid(path, format!("sea.{}", e.field), e.to_string()))
-    }
-
-    fn build_waves(path: &Path, w: &WaveSpec) -> Result<WaveDisturbance, ConfigError> {
-        if !(w.frequency_rad_s <= MAX_WAVE_FREQUENCY) {
-            return Err(ConfigError::invalid(
-                path,
-                "waves.frequency_rad_s",
-                format!(
-                    "{} rad/s is outside the plausible range (0, {MAX_WAVE_FREQUENCY}] rad/s (a wave period of 0.13 s or longer)",
-                    crate::config::number(w.frequency_rad_s)
-                ),
-            ));
-        }
-        WaveDisturbance::new(RegularWave {
-            frequency: w.frequency_rad_s,
-            decay: w.decay_per_m,
-            force_amplitude: w.force_amplitude_n,
-            force_phase: w.force_phase_deg.to_radians(),
-            moment_amplitude: w.moment_amplitude_nm,
-            moment_phase: w.moment_phase_deg.to_radians(),
-            fluid_velocity_amplitude: w.fluid_velocity_amplitude_m_s,
-            fluid_velocity_phase: w.fluid_velocity_phase_deg.to_radians(),
-        })
-        .map_err(|e| ConfigError::invalid(path, format!("waves.{}", e.field), e.to_string()))
     }
 
     fn run_loop<St>(&self, stepper: St) -> LoopRun

@@ -3,7 +3,8 @@
 //! bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use diveplane::scenario::{Integrator, Scenario, ScenarioDepthLaw};
+use diveplane::control::DorsalOnlyController;
+use diveplane::scenario::{Integrator, Scenario};
 use diveplane::sim::{OdeSystem, Tolerances};
 use diveplane::vehicle::Forcing;
 use diveplane_sweep::{Shard, SweepOptions};
@@ -18,7 +19,7 @@ fn fig3() -> Scenario {
 fn hot_path(c: &mut Criterion) {
     let s = fig3();
     let l = &s.closed_loop;
-    let ScenarioDepthLaw::DorsalOnly(controller) = l.depth_law() else { unreachable!() };
+    let controller = l.depth_law().downcast_ref::<DorsalOnlyController>().expect("fig3 flies Eq. 56");
     let x = [0.3, 0.02, -0.004, -0.02];
     c.bench_function("plant_rhs", |b| {
         b.iter(|| l.plant().rhs(black_box(x), Forcing { heave: 0.1, pitch: 0.0, zdot_fluid: 0.0 }))

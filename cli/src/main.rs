@@ -647,8 +647,7 @@ fn summary_json(summary: &Summary, overrides: &[(String, String)]) -> Result<Vec
 /// scenario's name, the command, the depth law's main gains, the vehicle, the wave and the
 /// camber limit, and any overrides.
 fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
-    use diveplane::control::CommandGenerator;
-    use diveplane::scenario::ScenarioDepthLaw;
+    use diveplane::control::{AdaptiveSliding, CommandGenerator, DorsalOnlyController};
     let l = &scenario.closed_loop;
     // Values as the file gives them: shortest round-trip form.
     let short = |v: f64| format!("{v}");
@@ -660,16 +659,15 @@ fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
             format!("zeta_r = {}, omega_r = {} rad/s, z* = {} m", short(zeta), short(omega), short(target_depth))
         }
     }];
-    facts.push(match l.depth_law() {
-        ScenarioDepthLaw::DorsalOnly(c) => {
-            let g = c.gains();
-            format!("Eq. 56, k1 = {}, k2 = {}", short(g.k1), short(g.k2))
-        }
-        ScenarioDepthLaw::AdaptiveSliding(c) => {
-            let g = c.gains();
-            format!("Eq. 13, mu = {}, lambda = {}", short(g.mu), short(g.lambda))
-        }
-        other => format!("baseline {}", diveplane::control::DepthLaw::name(other)),
+    let law = l.depth_law();
+    facts.push(if let Some(c) = law.downcast_ref::<DorsalOnlyController>() {
+        let g = c.gains();
+        format!("Eq. 56, k1 = {}, k2 = {}", short(g.k1), short(g.k2))
+    } else if let Some(c) = law.downcast_ref::<AdaptiveSliding>() {
+        let g = c.gains();
+        format!("Eq. 13, mu = {}, lambda = {}", short(g.mu), short(g.lambda))
+    } else {
+        format!("baseline {}", diveplane::control::DepthLaw::name(law))
     });
     if let Some(f) = l.foils() {
         facts.push(format!("foils {} Hz, St* = {}", short(f.frequency_hz()), short(f.st_star())));
@@ -1308,7 +1306,7 @@ fn cmd_calibrate(path: &Path, target_mm: f64, overrides: &[(String, String)]) ->
 fn cmd_export(path: &Path) -> Result<()> {
     let s = load_scenario(path, &[])?;
     let l = &s.closed_loop;
-    let diveplane::scenario::ScenarioDepthLaw::DorsalOnly(controller) = l.depth_law() else {
+    let Some(controller) = l.depth_law().downcast_ref::<diveplane::control::DorsalOnlyController>() else {
         bail!("{}: export-model supports the dorsal-only controller", path.display());
     };
     let g = controller.gains();

@@ -11,7 +11,14 @@ use std::path::{Path, PathBuf};
 /// The three schemas: their heading in docs/formats.md and the source files (or folders of
 /// them) that declare them: a law or a disturbance declares its own table.
 const SCHEMAS: [(&str, &[&str]); 3] = [
-    ("Scenario file", &["crates/diveplane/src/scenario/file.rs", "crates/diveplane/src/disturbance/"]),
+    (
+        "Scenario file",
+        &[
+            "crates/diveplane/src/scenario/file.rs",
+            "crates/diveplane/src/scenario/laws/",
+            "crates/diveplane/src/disturbance/",
+        ],
+    ),
     ("Vehicle file", &["crates/diveplane/src/vehicle/params.rs"]),
     ("Sweep file", &["crates/diveplane-sweep/src/plan.rs"]),
 ];
@@ -417,7 +424,7 @@ fn the_parser_of_this_test_sees_what_it_should() {
     assert!(vehicle.variants.iter().any(|(_, v)| v == "quasi_steady"));
     let sweep = schema_of(&common::root().join("crates/diveplane-sweep/src/plan.rs"));
     assert!(sweep.fields.iter().any(|f| f.name == "parameter") && !sweep.fields.iter().any(|f| f.name == "parameters"));
-    let scenario = schema_of(&common::root().join("crates/diveplane/src/scenario/file.rs"));
+    let scenario = schema_of_all(SCHEMAS[0].1);
     for tag in ["kind", "integrator", "law"] {
         assert!(scenario.tags.contains(tag), "{tag}");
     }

@@ -3,28 +3,24 @@
 //! and builds the one closed loop of [`crate::sim::ClosedLoop`], and [`Scenario::run`]
 //! simulates it.
 
-mod baselines;
 pub mod disturbance;
 mod file;
-mod laws;
+pub mod laws;
 mod metrics;
 
 pub use file::*;
-pub use laws::{ScenarioDepthLaw, ScenarioPitchLaw};
+pub use laws::{ControllerSpec, DepthSpec, PitchSpec, ScenarioDepthLaw, ScenarioPitchLaw, SwitchingSpec};
 pub use metrics::{ActuatorMetrics, CombinedMetrics, Summary};
 
 use crate::analysis::{analyze_plant, LinearAnalysis};
 use crate::config::{load_toml, resolve_beside, ConfigError};
 use crate::control::pitch_model::PitchModel;
-use crate::control::{
-    AdaptivePredictive, AdaptiveSliding, CommandGenerator, ControlError, DorsalOnlyController, DorsalOnlyGains,
-    GovernorSettings, HeldFoils, PredictiveSettings, ReferenceGovernor, SlidingGains, Switching,
-};
+use crate::control::{CommandGenerator, GovernorSettings, HeldFoils, ReferenceGovernor};
 use crate::disturbance::Disturbances;
-use crate::foils::{FoilCoefficientModel, FoilPair, FoilSettings};
 use crate::sim::{ClosedLoop, CycleLog, DormandPrince, LoopRun, PitchSetpoint, Rk4, Sample, Sampling, SimError};
 use crate::sim::{StepStats, Stepper, Tolerances};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
+use laws::control_error;
 use std::path::{Path, PathBuf};
 
 /// The most output samples a run keeps: about 200 MB in memory (200 bytes each) and
@@ -147,17 +143,6 @@ fn positive(path: &Path, field: &str, v: f64) -> Result<f64, ConfigError> {
     }
 }
 
-/// A [`ControlError`] as an error on the field it names, under `prefix`.
-fn control_error(path: &Path, prefix: &str, e: ControlError) -> ConfigError {
-    let field = match &e {
-        ControlError::NotHurwitz { .. } => format!("{prefix}.lambda_0/lambda_1/lambda_2"),
-        ControlError::BadGain { name, .. } if name.contains('.') && !name.starts_with("switching") => name.to_string(),
-        ControlError::BadGain { name, .. } => format!("{prefix}.{name}"),
-        _ => prefix.to_string(),
-    };
-    ConfigError::invalid(path, field, e.to_string())
-}
-
 impl Scenario {
     /// Reads, validates and builds a scenario file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
@@ -232,112 +217,23 @@ impl Scenario {
         };
         let disturbance = disturbance::build(path, &file, &nominal)?;
         let camber = Self::camber_actuator(path, &vehicle_path, &file, &nominal, &plant_model)?;
-        let mut pitch_model = None;
-        let (depth, foils) = match &file.controller {
-            ControllerSpec::DorsalOnly(_)
-            | ControllerSpec::Pid(_)
-            | ControllerSpec::CascadedPid(_)
-            | ControllerSpec::Lqi(_)
-                if file.foils.is_some() =>
-            {
-                return Err(ConfigError::invalid(
-                    path,
-                    "foils",
-                    "this controller keeps the caudal fins inactive; remove [foils] or use kind = \"combined\"",
-                ));
-            }
-            ControllerSpec::DorsalOnly(spec) => {
-                let law = Self::dorsal_only(path, "controller", spec, nominal_model.clone(), &analysis)?;
-                (ScenarioDepthLaw::DorsalOnly(law), None)
-            }
-            ControllerSpec::Pid(spec) => (ScenarioDepthLaw::Pid(baselines::pid(path, spec, &analysis)?), None),
-            ControllerSpec::CascadedPid(spec) => {
-                (ScenarioDepthLaw::CascadedPid(baselines::cascaded(path, spec, &analysis)?), None)
-            }
-            ControllerSpec::Lqi(spec) => (ScenarioDepthLaw::Lqi(baselines::lqi(path, spec, &analysis)?), None),
-            ControllerSpec::Combined(spec) => {
-                baselines::reference_only(path, "controller.feedforward", spec.feedforward)?;
-                let foils_spec = file.foils.as_ref().ok_or_else(|| {
-                    ConfigError::invalid(path, "foils", "missing: the combined controller needs [foils]")
-                })?;
-                let coefficients = FoilCoefficientModel::from_vehicle(&nominal, &vehicle_path)?;
-                let foils = Self::build_foils(path, &vehicle_path, foils_spec, coefficients, &nominal)?;
-                // Both pitch setpoints lie inside the model's validity, |theta| < theta_m.
-                let theta_m_deg = nominal.limits.theta_max.value.to_degrees();
-                let pitch_deg = |field: &str, v: f64| {
-                    if v.abs() < theta_m_deg {
-                        Ok(v)
-                    } else {
-                        Err(ConfigError::invalid(
-                            path,
-                            field,
-                            format!("{} deg is outside the plausible range (-{theta_m_deg:.1}, {theta_m_deg:.1}) deg (the vehicle's limits.theta_max)", crate::config::number(v)),
-                        ))
-                    }
-                };
-                let theta0 = pitch_deg("controller.theta_star_deg", spec.theta_star_deg)?;
-                pitch_deg(
-                    "controller.theta_step_deg",
-                    theta0 + finite(path, "controller.theta_step_deg", spec.theta_step_deg)?,
-                )?;
-                let setpoint = PitchSetpoint {
-                    initial: theta0.to_radians(),
-                    step: spec.theta_step_deg.to_radians(),
-                    step_time: finite(path, "controller.theta_step_time_s", spec.theta_step_time_s)?,
-                };
-                let model = PitchModel::new(&nominal_model, &foils, setpoint.initial);
-                let pitch = match &spec.pitch {
-                    PitchSpec::Held => ScenarioPitchLaw::Held(HeldFoils),
-                    PitchSpec::AdaptivePredictive(p) => {
-                        let settings =
-                            PredictiveSettings { a_gain: p.a_gain, c1: p.c1, lambda_d: p.lambda_d, adapt: p.adapt };
-                        let law = AdaptivePredictive::new(settings, &model.predictor)
-                            .map_err(|e| control_error(path, "controller.pitch", e))?;
-                        ScenarioPitchLaw::AdaptivePredictive(law)
-                    }
-                };
-                let depth = match &spec.depth {
-                    DepthSpec::DorsalOnly(d) => ScenarioDepthLaw::DorsalOnly(Self::dorsal_only(
-                        path,
-                        "controller.depth",
-                        d,
-                        nominal_model.clone(),
-                        &analysis,
-                    )?),
-                    DepthSpec::AdaptiveSliding(d) => {
-                        let gains = SlidingGains {
-                            lambda: d.lambda,
-                            mu: d.mu,
-                            k1: d.k1,
-                            epsilon: d.epsilon,
-                            boundary_layer: d.boundary_layer_m_s,
-                            l1: d.l1,
-                            l2: d.l2,
-                            l3: d.l3,
-                            omega_o: d.wave_frequency_rad_s,
-                            foil_feedforward: d.foil_feedforward,
-                            estimate_max: d.estimate_max,
-                            anti_windup: d.anti_windup,
-                        };
-                        let e =
-                            [d.initial_eta[0], d.initial_eta[1], d.initial_eta[2], d.initial_fd[0], d.initial_fd[1]];
-                        let law = AdaptiveSliding::new(nominal_model.clone(), gains, e)
-                            .map_err(|e| control_error(path, "controller.depth", e))?;
-                        ScenarioDepthLaw::AdaptiveSliding(law)
-                    }
-                };
-                pitch_model = Some(model);
-                (depth, Some((foils, pitch, setpoint)))
-            }
+        let ctx = laws::BuildContext {
+            path,
+            vehicle_path: &vehicle_path,
+            file: &file,
+            nominal: &nominal,
+            nominal_model: &nominal_model,
+            analysis: &analysis,
         };
+        let laws::BuiltController { depth, pitch } = file.controller.build(&ctx)?;
         let closed_loop = ClosedLoop::new(plant_model, depth, command)
             .map_err(|e| control_error(path, "command", e))?
             .with_camber_actuator(camber)
             .map_err(|e| control_error(path, "controller", e))?
             .with_disturbance(disturbance);
-        let mut closed_loop = match foils {
-            Some((foils, pitch, setpoint)) => closed_loop.with_foils(foils, pitch, setpoint),
-            None => closed_loop.with_pitch_law(ScenarioPitchLaw::Held(HeldFoils)),
+        let (mut closed_loop, pitch_model) = match pitch {
+            Some(p) => (closed_loop.with_foils(p.foils, p.law, p.setpoint), Some(p.model)),
+            None => (closed_loop.with_pitch_law(ScenarioPitchLaw::Held(HeldFoils)), None),
         };
         if let Some(g) = Self::governor(path, &file.command, &closed_loop, &nominal_model)? {
             closed_loop = closed_loop.with_governor(g).map_err(|e| control_error(path, "command.governor", e))?;
@@ -589,71 +485,6 @@ impl Scenario {
         ReferenceGovernor::new(settings, lambda, initial_depth, target_depth, camber_max, response)
             .map(Some)
             .map_err(|e| control_error(path, "command.governor", e))
-    }
-
-    fn dorsal_only(
-        path: &Path,
-        prefix: &str,
-        spec: &DorsalOnlySpec,
-        model: VehicleModel,
-        analysis: &LinearAnalysis,
-    ) -> Result<DorsalOnlyController, ConfigError> {
-        baselines::reference_only(path, &format!("{prefix}.feedforward"), spec.feedforward)?;
-        let switching = match spec.switching {
-            SwitchingSpec::Sign {} => Switching::Sign,
-            SwitchingSpec::Saturation { epsilon } => Switching::Saturation { epsilon },
-        };
-        let gains = DorsalOnlyGains {
-            lambda: [spec.lambda_0, spec.lambda_1, spec.lambda_2],
-            k1: spec.k1,
-            k2: spec.k2,
-            switching,
-            anti_windup: spec.anti_windup,
-            min_b_star_fraction: spec.min_b_star_fraction.unwrap_or(DorsalOnlyGains::default().min_b_star_fraction),
-        };
-        DorsalOnlyController::new(model, analysis, gains).map_err(|e| control_error(path, prefix, e))
-    }
-
-    fn build_foils(
-        path: &Path,
-        vehicle_path: &Path,
-        spec: &FoilsSpec,
-        model: FoilCoefficientModel,
-        nominal: &VehicleParams,
-    ) -> Result<FoilPair, ConfigError> {
-        let limits = nominal.foils.as_ref();
-        let vehicle_limit = |get: fn(&crate::vehicle::FoilsParams) -> &Option<crate::vehicle::Param>| {
-            limits.and_then(|f| get(f).as_ref()).map(|p| p.value)
-        };
-        if let Some(f_max) = vehicle_limit(|f| &f.frequency_max) {
-            if spec.frequency_hz > f_max {
-                return Err(ConfigError::invalid(
-                    path,
-                    "foils.frequency_hz",
-                    format!(
-                        "{} Hz is above the foil drive's limit of {f_max} Hz ({})",
-                        spec.frequency_hz,
-                        vehicle_path.display()
-                    ),
-                ));
-            }
-        }
-        let st_max = vehicle_limit(|f| &f.st_max).map_or(spec.st_max, |v| v.min(spec.st_max));
-        let a_max = vehicle_limit(|f| &f.a_max).map_or(spec.a_max_m, |v| v.min(spec.a_max_m));
-        let settings = FoilSettings {
-            frequency_hz: spec.frequency_hz,
-            mode: spec.mode,
-            phase: finite(path, "foils.phase_deg", spec.phase_deg)?.to_radians(),
-            speed: nominal.reference.speed.value,
-            st_star: spec.st_star,
-            st_max,
-            a_max,
-            tip_acceleration_max: vehicle_limit(|f| &f.tip_acceleration_max).unwrap_or(f64::INFINITY),
-        };
-        FoilPair::new(model, settings).map_err(|e| match e.field {
-            "tip_acceleration_max" => ConfigError::invalid(vehicle_path, "foils.tip_acceleration_max", e.problem),
-            field => ConfigError::invalid(path, format!("foils.{field}"), e.problem),
-        })
     }
 
     fn run_loop<St>(&self, stepper: St) -> LoopRun

@@ -1,0 +1,220 @@
+//! The laws a scenario file can name (`[controller] kind = ...`). Each is one module that
+//! holds its file spec, its checks and its builder from the shared [`BuildContext`]; its
+//! run-time half is in `crate::control`, which knows nothing of files. The
+//! [`controllers!`] line below makes a module selectable: adding a law takes its module and
+//! that one line.
+
+mod adaptive_predictive;
+mod adaptive_sliding;
+mod runtime;
+
+pub use adaptive_predictive::PredictiveSpec;
+pub use adaptive_sliding::SlidingSpec;
+pub use combined::{CombinedSpec, DepthSpec, PitchSpec};
+pub use dorsal_only::{DorsalOnlySpec, SwitchingSpec};
+pub use runtime::{ScenarioDepthLaw, ScenarioPitchLaw, SceneLaw};
+
+use super::file::ScenarioFile;
+use crate::analysis::LinearAnalysis;
+use crate::config::ConfigError;
+use crate::control::pitch_model::PitchModel;
+use crate::control::{ControlError, ReferenceFeedforward};
+use crate::foils::FoilPair;
+use crate::sim::PitchSetpoint;
+use crate::vehicle::{VehicleModel, VehicleParams};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// What every law's builder may use: the files, the nominal vehicle (the controller's
+/// model) and its linear analysis.
+pub struct BuildContext<'a> {
+    /// The scenario file, for errors.
+    pub path: &'a Path,
+    /// The vehicle file, for errors about its values.
+    pub vehicle_path: &'a Path,
+    /// The parsed scenario (a law with foils reads `[foils]`).
+    pub file: &'a ScenarioFile,
+    /// The nominal vehicle.
+    pub nominal: &'a VehicleParams,
+    /// Its model.
+    pub nominal_model: &'a VehicleModel,
+    /// Its linear analysis.
+    pub analysis: &'a LinearAnalysis,
+}
+
+/// The caudal-foil half of a controller: the foils as flown, the pitch law, theta*(t) and
+/// the discrete pitch model the law was designed on.
+pub struct PitchPart {
+    /// The foil pair.
+    pub foils: FoilPair,
+    /// The pitch law.
+    pub law: ScenarioPitchLaw,
+    /// theta*(t).
+    pub setpoint: PitchSetpoint,
+    /// The nominal discrete pitch model.
+    pub model: PitchModel,
+}
+
+/// A built controller: the depth law, and the pitch half when it flies the foils.
+pub struct BuiltController {
+    /// The dorsal depth law.
+    pub depth: ScenarioDepthLaw,
+    /// The caudal half, for a controller that flies the foils.
+    pub pitch: Option<PitchPart>,
+}
+
+/// A law's file spec: its checks and its builder.
+pub trait ControllerKind {
+    /// Whether it flies the caudal foils (and so needs `[foils]`); otherwise `[foils]` is refused.
+    fn flies_foils(&self) -> bool {
+        false
+    }
+    /// Checks the spec (errors name `controller.<key>` in `ctx.path`) and builds the law.
+    fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError>;
+}
+
+/// Declares the law modules and the tagged [`ControllerSpec`]: one line per law,
+/// `module::Spec => Variant` (the `kind` is the variant in snake case).
+macro_rules! controllers {
+    ($($(#[$doc:meta])* $module:ident :: $spec:ident => $variant:ident),* $(,)?) => {
+        $(mod $module;)*
+
+        /// The controller of a scenario file, chosen by its `kind`.
+        #[derive(Clone, Debug, Deserialize, Serialize)]
+        #[serde(tag = "kind", rename_all = "snake_case")]
+        pub enum ControllerSpec {
+            $($(#[$doc])* $variant($module::$spec),)*
+        }
+
+        impl ControllerSpec {
+            fn kind(&self) -> &dyn ControllerKind {
+                match self {
+                    $(Self::$variant(s) => s,)*
+                }
+            }
+        }
+    };
+}
+
+controllers! {
+    /// Eq. (44)-(57), caudal fins inactive.
+    dorsal_only::DorsalOnlySpec => DorsalOnly,
+    /// Dorsal depth law plus caudal pitch law (Fig. 2).
+    combined::CombinedSpec => Combined,
+    /// Baseline: a depth PID with pitch damping, caudal fins inactive.
+    pid::PidSpec => Pid,
+    /// Baseline: the cascaded depth-to-pitch PID, caudal fins inactive.
+    cascaded_pid::CascadedPidSpec => CascadedPid,
+    /// Baseline: LQI on the design model (Bryson weights), caudal fins inactive.
+    lqi::LqiSpec => Lqi,
+}
+
+pub use cascaded_pid::CascadedPidSpec;
+pub use lqi::LqiSpec;
+pub use pid::PidSpec;
+
+impl ControllerSpec {
+    /// Checks the spec against `[foils]` and builds the controller.
+    pub fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError> {
+        let kind = self.kind();
+        if !kind.flies_foils() && ctx.file.foils.is_some() {
+            return Err(ConfigError::invalid(
+                ctx.path,
+                "foils",
+                "this controller keeps the caudal fins inactive; remove [foils] or use kind = \"combined\"",
+            ));
+        }
+        kind.build(ctx)
+    }
+}
+
+/// The reference feed-forward option every law has (`crate::control::feedforward`).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FeedforwardSpec {
+    /// Feedback only.
+    None,
+    /// The command's derivatives through the design model.
+    Reference,
+}
+
+fn reference_feedforward() -> FeedforwardSpec {
+    FeedforwardSpec::Reference
+}
+fn no_feedforward() -> FeedforwardSpec {
+    FeedforwardSpec::None
+}
+
+/// A [`ControlError`] as an error on the field it names, under `prefix`.
+pub(super) fn control_error(path: &Path, prefix: &str, e: ControlError) -> ConfigError {
+    let field = match &e {
+        ControlError::NotHurwitz { .. } => format!("{prefix}.lambda_0/lambda_1/lambda_2"),
+        ControlError::BadGain { name, .. } if name.contains('.') && !name.starts_with("switching") => name.to_string(),
+        ControlError::BadGain { name, .. } => format!("{prefix}.{name}"),
+        _ => prefix.to_string(),
+    };
+    ConfigError::invalid(path, field, e.to_string())
+}
+
+/// Refuses `feedforward = "none"` for a law written in the command's derivatives.
+fn reference_only(path: &Path, field: &str, mode: FeedforwardSpec) -> Result<(), ConfigError> {
+    match mode {
+        FeedforwardSpec::Reference => Ok(()),
+        FeedforwardSpec::None => Err(ConfigError::invalid(
+            path,
+            field,
+            "this law's sliding surface is written in the command's derivatives, so only \"reference\" applies",
+        )),
+    }
+}
+
+/// Largest magnitude of an explicit baseline gain (any unit): far beyond any stable loop on
+/// a plausible vehicle, so only a typo or an overflow is refused.
+pub const GAIN_MAX: f64 = 1e6;
+/// Largest derivative-filter time constant (s): a filter slower than the command itself
+/// (lambda_c <= 10 1/s gives time constants >= 0.1 s) is no derivative.
+pub const TAU_D_MAX_S: f64 = 10.0;
+/// Largest bandwidth of the baselines' tuning rule (rad/s): ten times the camber servo's
+/// 0.05 s lag.
+pub const BANDWIDTH_MAX: f64 = 200.0;
+
+fn invalid(path: &Path, field: &str, problem: String) -> ConfigError {
+    ConfigError::invalid(path, format!("controller.{field}"), problem)
+}
+
+/// An explicit gain, or the tuning rule's when absent.
+fn gain(path: &Path, field: &str, given: Option<f64>, rule: f64) -> Result<f64, ConfigError> {
+    match given {
+        None => Ok(rule),
+        Some(v) if v.is_finite() && v.abs() <= GAIN_MAX => Ok(v),
+        Some(v) => Err(invalid(path, field, format!("must be finite with abs <= {GAIN_MAX:e}, got {v}"))),
+    }
+}
+
+fn in_range(path: &Path, field: &str, v: f64, low_open: f64, high: f64) -> Result<f64, ConfigError> {
+    if v > low_open && v <= high {
+        Ok(v)
+    } else {
+        Err(invalid(path, field, format!("must be in ({low_open}, {high}], got {v}")))
+    }
+}
+
+fn integral_max(path: &Path, given: Option<f64>) -> Result<f64, ConfigError> {
+    match given {
+        None => Ok(f64::INFINITY),
+        Some(v) => in_range(path, "integral_max_m_s", v, 0.0, GAIN_MAX),
+    }
+}
+
+fn feedforward(
+    path: &Path,
+    mode: FeedforwardSpec,
+    analysis: &LinearAnalysis,
+) -> Result<Option<ReferenceFeedforward>, ConfigError> {
+    match mode {
+        FeedforwardSpec::None => Ok(None),
+        FeedforwardSpec::Reference => {
+            ReferenceFeedforward::new(analysis).map(Some).map_err(|e| control_error(path, "controller", e))
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! The laws of a scenario's loop, one type per role so that the loop has a single static
+//! type: any depth law behind a pointer (one virtual call per evaluation, against the law's
+//! own hundreds of operations), and the two pitch laws of the combined controller.
+
+use crate::control::{
+    AdaptivePredictive, ControlError, DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, PitchRequest,
+};
+use std::any::Any;
+use std::fmt::Debug;
+
+/// A depth law as a scenario's loop holds it: any [`DepthLaw`] behind a pointer, so that a
+/// law module needs no variant of its own here.
+pub trait SceneLaw: DepthLaw + Debug + Send + Sync + Any {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn SceneLaw>;
+    /// Itself, for [`ScenarioDepthLaw::downcast_ref`].
+    fn as_any(&self) -> &dyn Any;
+}
+
+impl<T: DepthLaw + Clone + Debug + Send + Sync + 'static> SceneLaw for T {
+    fn clone_box(&self) -> Box<dyn SceneLaw> {
+        Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+/// The depth law of a scenario.
+#[derive(Debug)]
+pub struct ScenarioDepthLaw(Box<dyn SceneLaw>);
+
+impl Clone for ScenarioDepthLaw {
+    fn clone(&self) -> Self {
+        Self(self.0.clone_box())
+    }
+}
+
+impl ScenarioDepthLaw {
+    /// Wraps `law`.
+    pub fn new(law: impl SceneLaw) -> Self {
+        Self(Box::new(law))
+    }
+
+    /// The law as its own type, if it is a `T` (for example `DorsalOnlyController`, to read
+    /// its gains).
+    pub fn downcast_ref<T: 'static>(&self) -> Option<&T> {
+        self.0.as_any().downcast_ref()
+    }
+}
+
+impl DepthLaw for ScenarioDepthLaw {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn aux_names(&self) -> &'static [&'static str] {
+        self.0.aux_names()
+    }
+    fn initial_aux(&self, aux: &mut [f64]) {
+        self.0.initial_aux(aux)
+    }
+    fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
+        self.0.command(input, aux_rates)
+    }
+}
+
+/// A pitch law named by a scenario.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per loop
+pub enum ScenarioPitchLaw {
+    /// Foils held at St*, or no foils at all.
+    Held(HeldFoils),
+    /// Eq. (34)-(38).
+    AdaptivePredictive(AdaptivePredictive),
+}
+
+impl PitchLaw for ScenarioPitchLaw {
+    fn name(&self) -> &'static str {
+        match self {
+            Self::Held(l) => l.name(),
+            Self::AdaptivePredictive(l) => l.name(),
+        }
+    }
+    fn is_active(&self) -> bool {
+        match self {
+            Self::Held(l) => l.is_active(),
+            Self::AdaptivePredictive(l) => l.is_active(),
+        }
+    }
+    fn cycle(&mut self, theta_err: f64) -> PitchRequest {
+        match self {
+            Self::Held(l) => l.cycle(theta_err),
+            Self::AdaptivePredictive(l) => l.cycle(theta_err),
+        }
+    }
+    fn applied(&mut self, st_deviation: [f64; 2]) {
+        match self {
+            Self::Held(l) => l.applied(st_deviation),
+            Self::AdaptivePredictive(l) => l.applied(st_deviation),
+        }
+    }
+    fn estimate(&self) -> Option<[f64; 9]> {
+        match self {
+            Self::Held(l) => l.estimate(),
+            Self::AdaptivePredictive(l) => PitchLaw::estimate(l),
+        }
+    }
+}

@@ -70,10 +70,14 @@ impl AdaptivePredictive {
     /// A controller starting from the estimate `initial` (e.g. the nominal model's predictor).
     pub fn new(settings: PredictiveSettings, initial: &Predictor) -> Result<Self, ControlError> {
         if !(settings.a_gain > 0.0 && settings.a_gain < 2.0) {
-            return Err(ControlError::BadGain { name: "a_gain", requirement: "in (0, 2)", value: settings.a_gain });
+            return Err(ControlError::Param(crate::param::ParamError::requires(
+                "a_gain",
+                "in (0, 2)",
+                settings.a_gain,
+            )));
         }
-        ControlError::positive("c1", settings.c1)?;
-        ControlError::non_negative("lambda_d", settings.lambda_d)?;
+        crate::param::positive("c1", settings.c1)?;
+        crate::param::non_negative("lambda_d", settings.lambda_d)?;
         Ok(Self {
             settings,
             rho: initial.to_vector(),

@@ -84,25 +84,25 @@ impl AdaptiveSliding {
     /// Builds the law with initial estimates (eta^, F^_d1, F^_d2); B_21 is the nominal
     /// camber effectiveness on w'. Names in errors are the scenario's field names.
     pub fn new(model: VehicleModel, gains: SlidingGains, initial: [f64; ESTIMATES]) -> Result<Self, ControlError> {
-        ControlError::positive("lambda", gains.lambda)?;
-        ControlError::positive("mu", gains.mu)?;
-        ControlError::positive("epsilon", gains.epsilon)?;
-        ControlError::positive("l2", gains.l2)?;
-        ControlError::positive("l3", gains.l3)?;
-        ControlError::positive("wave_frequency_rad_s", gains.omega_o)?;
+        crate::param::positive("lambda", gains.lambda)?;
+        crate::param::positive("mu", gains.mu)?;
+        crate::param::positive("epsilon", gains.epsilon)?;
+        crate::param::positive("l2", gains.l2)?;
+        crate::param::positive("l3", gains.l3)?;
+        crate::param::positive("wave_frequency_rad_s", gains.omega_o)?;
         for v in gains.l1 {
-            ControlError::positive("l1", v)?;
+            crate::param::positive("l1", v)?;
         }
-        ControlError::non_negative("k1", gains.k1)?;
+        crate::param::non_negative("k1", gains.k1)?;
         if let Some(phi) = gains.boundary_layer {
-            ControlError::positive("boundary_layer_m_s", phi)?;
+            crate::param::positive("boundary_layer_m_s", phi)?;
         }
         for v in gains.estimate_max.into_iter().flatten() {
-            ControlError::positive("estimate_max", v)?;
+            crate::param::positive("estimate_max", v)?;
         }
         for v in initial {
             if !v.is_finite() {
-                return Err(ControlError::BadGain { name: "initial_eta", requirement: "finite", value: v });
+                return Err(ControlError::Param(crate::param::ParamError::requires("initial_eta", "finite", v)));
             }
         }
         let b21 = model.camber_column()[1];

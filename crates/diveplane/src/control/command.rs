@@ -42,18 +42,18 @@ impl CommandGenerator {
             if v.is_finite() {
                 Ok(())
             } else {
-                Err(ControlError::BadGain { name, requirement: "finite", value: v })
+                Err(ControlError::Param(crate::param::ParamError::requires(name, "finite", v)))
             }
         };
         match *self {
             Self::SecondOrder { zeta, omega, initial_depth, target_depth } => {
-                ControlError::positive("zeta", zeta)?;
-                ControlError::positive("omega_rad_s", omega)?;
+                crate::param::positive("zeta", zeta)?;
+                crate::param::positive("omega_rad_s", omega)?;
                 finite("initial.z_m", initial_depth)?;
                 finite("target_depth_m", target_depth)
             }
             Self::FourthOrder { lambda, initial_depth, target_depth } => {
-                ControlError::positive("lambda_c", lambda)?;
+                crate::param::positive("lambda_c", lambda)?;
                 finite("initial.z_m", initial_depth)?;
                 finite("target_depth_m", target_depth)
             }

@@ -180,17 +180,17 @@ impl DorsalOnlyController {
         if !(finite && l0 > 0.0 && l1 > 0.0 && l2 > 0.0 && l2 * l1 > l0) {
             return Err(ControlError::NotHurwitz { l0, l1, l2 });
         }
-        ControlError::non_negative("k1", gains.k1)?;
-        ControlError::non_negative("k2", gains.k2)?;
+        crate::param::non_negative("k1", gains.k1)?;
+        crate::param::non_negative("k2", gains.k2)?;
         if let Switching::Saturation { epsilon } = gains.switching {
-            ControlError::positive("switching.epsilon", epsilon)?;
+            crate::param::positive("switching.epsilon", epsilon)?;
         }
         if !(gains.min_b_star_fraction >= 0.0 && gains.min_b_star_fraction < 1.0) {
-            return Err(ControlError::BadGain {
-                name: "min_b_star_fraction",
-                requirement: "in [0, 1)",
-                value: gains.min_b_star_fraction,
-            });
+            return Err(ControlError::Param(crate::param::ParamError::requires(
+                "min_b_star_fraction",
+                "in [0, 1)",
+                gains.min_b_star_fraction,
+            )));
         }
         let c_tilde: [f64; 4] = analysis.c_tilde.into();
         let cf = ClosedForm::new(&model, &c_tilde);

@@ -55,11 +55,10 @@ impl ReferenceFeedforward {
         let mut rhs = SVector::<f64, 5>::zeros();
         rhs[4] = 1.0;
         for k in 0..4 {
-            let sol = lu.solve(&rhs).filter(|s| s.iter().all(|v| v.is_finite())).ok_or(ControlError::BadGain {
-                name: "feedforward",
-                requirement: "a design model without a zero at s = 0",
-                value: 0.0,
-            })?;
+            let sol =
+                lu.solve(&rhs).filter(|s| s.iter().all(|v| v.is_finite())).ok_or_else(|| ControlError::Design {
+                    reason: "the reference feed-forward needs a design model without a zero at s = 0".into(),
+                })?;
             states[k].copy_from_slice(&sol.as_slice()[..4]);
             camber[k] = sol[4];
             rhs = sol;

@@ -59,15 +59,17 @@ impl ReferenceGovernor {
         response: Vec<f64>,
     ) -> Result<Self, ControlError> {
         if !(settings.margin > 0.0 && settings.margin <= 1.0) {
-            return Err(ControlError::BadGain { name: "margin", requirement: "in (0, 1]", value: settings.margin });
+            return Err(ControlError::Param(crate::param::ParamError::requires(
+                "margin",
+                "in (0, 1]",
+                settings.margin,
+            )));
         }
-        ControlError::positive("period_s", settings.period)?;
-        ControlError::positive("lambda_c", lambda)?;
+        crate::param::positive("period_s", settings.period)?;
+        crate::param::positive("lambda_c", lambda)?;
         if response.is_empty() || response.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::BadGain {
-                name: "response",
-                requirement: "a finite unit-step response",
-                value: response.len() as f64,
+            return Err(ControlError::Design {
+                reason: "the loop's camber step response is empty or not finite".into(),
             });
         }
         let predicted = vec![0.0; response.len()];

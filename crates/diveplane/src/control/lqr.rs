@@ -51,7 +51,7 @@ pub fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
 }
 
 fn bad(name: &'static str, requirement: &'static str, value: f64) -> ControlError {
-    ControlError::BadGain { name, requirement, value }
+    ControlError::Param(crate::param::ParamError::requires(name, requirement, value))
 }
 
 /// Relative residual of the CARE at `p`: `||A'P + PA - P G P + Q||_F` over the sum of the
@@ -79,7 +79,7 @@ fn lyapunov(a: &DMatrix<f64>, m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 
 /// The stabilising solution `P` of `A'P + PA - P B R^-1 B' P + Q = 0`.
 ///
-/// Refuses (as [`ControlError::BadGain`]) mismatched dimensions (`name` "a"), a `q` that is
+/// Refuses (as [`ControlError::Param`]) mismatched dimensions (`name` "a"), a `q` that is
 /// not symmetric positive semi-definite ("q"), an `r` that is not symmetric positive
 /// definite ("r"), an (A, B) that is not stabilisable ("(a, b)", value: the real part of
 /// the uncontrollable eigenvalue), and a Hamiltonian with eigenvalues on the imaginary axis
@@ -253,9 +253,9 @@ impl LqiWeights {
         ];
         let mut q = [0.0; 5];
         for (qi, (name, v)) in q.iter_mut().zip(maxima) {
-            *qi = 1.0 / ControlError::positive(name, v)?.powi(2);
+            *qi = 1.0 / crate::param::positive(name, v)?.powi(2);
         }
-        let r = 1.0 / ControlError::positive("max_camber_m", self.max_camber_m)?.powi(2);
+        let r = 1.0 / crate::param::positive("max_camber_m", self.max_camber_m)?.powi(2);
         Ok((q, r))
     }
 }
@@ -384,7 +384,7 @@ mod tests {
         let b = m(2, 1, &[0.0, 1.0]);
         let q = DMatrix::identity(2, 2);
         let name = |e: ControlError| match e {
-            ControlError::BadGain { name, .. } => name,
+            ControlError::Param(p) => p.field,
             other => panic!("{other:?}"),
         };
         assert_eq!(name(solve_care(&a, &b, &m(2, 2, &[1.0, 0.0, 0.0, -1.0]), &m(1, 1, &[1.0])).unwrap_err()), "q");

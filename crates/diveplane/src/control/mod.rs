@@ -13,6 +13,7 @@ pub mod lqr;
 pub mod pid;
 pub mod pitch_model;
 
+use crate::param::ParamError;
 pub use adaptive_predictive::{AdaptivePredictive, PredictiveSettings};
 pub use adaptive_sliding::{AdaptiveSliding, FoilFeedforward, SlidingGains};
 pub use command::CommandGenerator;
@@ -37,15 +38,23 @@ pub enum ControlError {
         /// lambda_2.
         l2: f64,
     },
-    /// A gain or setting outside its range; `name` is the scenario field's name.
-    #[error("{name} must be {requirement}, got {value}")]
-    BadGain {
-        /// The field's name, as in the scenario file.
-        name: &'static str,
-        /// What it must be.
-        requirement: &'static str,
-        /// Its value.
-        value: f64,
+    /// A gain or setting outside its range, named as the law's file table spells it.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The design model does not admit the law (uncontrollable, or singular where the law
+    /// inverts it); a property of the vehicle, not of a gain.
+    #[error("the design model does not admit this law: {reason}")]
+    Design {
+        /// Why.
+        reason: String,
+    },
+    /// A depth law with more continuous states than the loop holds.
+    #[error("the depth law has {states} continuous states; the loop holds at most {max}")]
+    TooManyStates {
+        /// The law's states.
+        states: usize,
+        /// The most it may have.
+        max: usize,
     },
     /// The vehicle's zeros do not have the structure the dorsal-only law needs (Eq. 41).
     #[error("the dorsal-only law does not apply to this vehicle: {reason}")]
@@ -61,23 +70,4 @@ pub enum ControlError {
         /// The threshold.
         threshold: f64,
     },
-}
-
-impl ControlError {
-    /// Checks that `value` is positive and finite.
-    pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, Self> {
-        if value > 0.0 && value.is_finite() {
-            Ok(value)
-        } else {
-            Err(Self::BadGain { name, requirement: "positive and finite", value })
-        }
-    }
-    /// Checks that `value` is non-negative and finite.
-    pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, Self> {
-        if value >= 0.0 && value.is_finite() {
-            Ok(value)
-        } else {
-            Err(Self::BadGain { name, requirement: "non-negative and finite", value })
-        }
-    }
 }

@@ -52,6 +52,7 @@ use super::law::{DepthCommand, DepthInput, DepthLaw};
 use super::lqr::{augmented_design, Matrix5, Vector5};
 use super::ControlError;
 use crate::analysis::LinearAnalysis;
+use crate::param::ParamError;
 use nalgebra::{Complex, DMatrix};
 
 /// The tuning rule's default bandwidth (rad/s).
@@ -61,13 +62,13 @@ fn finite(name: &'static str, value: f64) -> Result<f64, ControlError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ControlError::BadGain { name, requirement: "finite", value })
+        Err(ControlError::Param(ParamError::requires(name, "finite", value)))
     }
 }
 
 /// The target poles of the tuning rule (see the module doc), on `(e, w, q, theta, ∫e)`.
 pub fn target_poles(analysis: &LinearAnalysis, bandwidth: f64) -> Result<[Complex<f64>; 5], ControlError> {
-    ControlError::positive("bandwidth", bandwidth)?;
+    crate::param::positive("bandwidth_rad_s", bandwidth)?;
     let mut poles = [Complex::new(-bandwidth, 0.0); 5];
     for (p, lambda) in poles.iter_mut().zip(analysis.a.complex_eigenvalues().iter()) {
         let re = -lambda.re.abs();
@@ -104,16 +105,12 @@ pub fn place(a: &Matrix5, b: &Vector5, poles: &[Complex<f64>; 5]) -> Result<Vect
     let sv = ctrb.singular_values();
     let ratio = sv.min() / sv.max().max(f64::MIN_POSITIVE);
     if !(ratio > 1e-14) {
-        return Err(ControlError::BadGain {
-            name: "bandwidth",
-            requirement: "a controllable design model",
-            value: ratio,
+        return Err(ControlError::Design {
+            reason: format!("it is not controllable from the camber (controllability ratio {ratio:.1e})"),
         });
     }
-    let row = ctrb.transpose().lu().solve(&e5).ok_or(ControlError::BadGain {
-        name: "bandwidth",
-        requirement: "a controllable design model",
-        value: ratio,
+    let row = ctrb.transpose().lu().solve(&e5).ok_or(ControlError::Design {
+        reason: format!("it is not controllable from the camber (controllability ratio {ratio:.1e})"),
     })?;
     Ok(phi.transpose() * row)
 }
@@ -125,7 +122,11 @@ fn tuned_feedback(analysis: &LinearAnalysis, bandwidth: f64) -> Result<(Vector5,
     let acl = a - b * k.transpose();
     let abscissa = acl.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
     if !(abscissa < 0.0) {
-        return Err(ControlError::BadGain { name: "bandwidth", requirement: "a stable placed loop", value: abscissa });
+        return Err(ControlError::Design {
+            reason: format!(
+                "pole placement at this bandwidth gives an unstable loop (spectral abscissa {abscissa:.3e})"
+            ),
+        });
     }
     let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
     Ok((k, fastest))
@@ -177,7 +178,7 @@ pub(crate) fn integral_limit(value: f64) -> Result<f64, ControlError> {
     if value > 0.0 && !value.is_nan() {
         Ok(value)
     } else {
-        Err(ControlError::BadGain { name: "integral_max_m_s", requirement: "positive", value })
+        Err(ControlError::Param(ParamError::requires("integral_max_m_s", "positive", value)))
     }
 }
 
@@ -189,7 +190,7 @@ impl DepthPid {
         finite("kd", gains.kd)?;
         finite("kq", gains.kq)?;
         finite("ktheta", gains.ktheta)?;
-        ControlError::positive("tau_d", gains.tau_d)?;
+        crate::param::positive("tau_d_s", gains.tau_d)?;
         Ok(Self { gains, feedforward: None, integral_max: f64::INFINITY })
     }
 
@@ -295,11 +296,7 @@ impl CascadedPid {
         finite("kdt", gains.kdt)?;
         finite("kw", gains.kw)?;
         if !(gains.theta_max > 0.0 && gains.theta_max < std::f64::consts::FRAC_PI_2) {
-            return Err(ControlError::BadGain {
-                name: "theta_max",
-                requirement: "in (0, pi/2)",
-                value: gains.theta_max,
-            });
+            return Err(ControlError::Param(ParamError::requires("theta_max_rad", "in (0, pi/2)", gains.theta_max)));
         }
         Ok(Self { gains, feedforward: None, integral_max: f64::INFINITY })
     }
@@ -328,10 +325,8 @@ impl CascadedPid {
     pub fn tuned(analysis: &LinearAnalysis, bandwidth: f64, theta_max: f64) -> Result<Self, ControlError> {
         let (k, _) = tuned_feedback(analysis, bandwidth)?;
         if !(k[3].abs() > 0.0) {
-            return Err(ControlError::BadGain {
-                name: "kpt",
-                requirement: "nonzero from the tuning rule",
-                value: k[3],
+            return Err(ControlError::Design {
+                reason: format!("the tuning rule gives no pitch gain (kpt = {})", k[3]),
             });
         }
         Self::new(CascadedGains {
@@ -560,17 +555,17 @@ mod tests {
     #[test]
     fn bad_gains_are_refused_with_their_names() {
         let name = |e: ControlError| match e {
-            ControlError::BadGain { name, .. } => name,
+            ControlError::Param(p) => p.field,
             other => panic!("{other:?}"),
         };
         let d = DepthPidGains::default();
-        assert_eq!(name(DepthPid::new(DepthPidGains { tau_d: 0.0, ..d }).unwrap_err()), "tau_d");
+        assert_eq!(name(DepthPid::new(DepthPidGains { tau_d: 0.0, ..d }).unwrap_err()), "tau_d_s");
         assert_eq!(name(DepthPid::new(DepthPidGains { kd: f64::NAN, ..d }).unwrap_err()), "kd");
         let c = CascadedGains::default();
-        assert_eq!(name(CascadedPid::new(CascadedGains { theta_max: 1.6, ..c }).unwrap_err()), "theta_max");
+        assert_eq!(name(CascadedPid::new(CascadedGains { theta_max: 1.6, ..c }).unwrap_err()), "theta_max_rad");
         assert_eq!(name(CascadedPid::new(CascadedGains { kw: f64::INFINITY, ..c }).unwrap_err()), "kw");
         let analysis = analyze(&paper()).unwrap();
-        assert_eq!(name(DepthPid::tuned(&analysis, -1.0).unwrap_err()), "bandwidth");
-        assert_eq!(name(CascadedPid::tuned(&analysis, 0.5, 0.0).unwrap_err()), "theta_max");
+        assert_eq!(name(DepthPid::tuned(&analysis, -1.0).unwrap_err()), "bandwidth_rad_s");
+        assert_eq!(name(CascadedPid::tuned(&analysis, 0.5, 0.0).unwrap_err()), "theta_max_rad");
     }
 }

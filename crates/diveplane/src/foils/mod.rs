@@ -14,6 +14,7 @@
 //! allowed travel is `A = a_tip / (2 pi^2 f^2)`.
 
 use crate::config::ConfigError;
+use crate::param::ParamError;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -244,16 +245,6 @@ pub struct FoilSettings {
     pub tip_acceleration_max: f64,
 }
 
-/// A foil setting outside its range; `field` is the scenario's field name.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{field}: {problem}")]
-pub struct FoilError {
-    /// The field.
-    pub field: &'static str,
-    /// What is wrong.
-    pub problem: String,
-}
-
 /// The foil pair as flown: coefficients, frequency, phases and limits.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoilPair {
@@ -293,12 +284,12 @@ fn st_star_ok(st: f64) -> bool {
 
 impl FoilPair {
     /// Validates the settings against each other and the coefficient model.
-    pub fn new(model: FoilCoefficientModel, s: FoilSettings) -> Result<Self, FoilError> {
+    pub fn new(model: FoilCoefficientModel, s: FoilSettings) -> Result<Self, ParamError> {
         let positive = |field: &'static str, v: f64| {
             if v > 0.0 && v.is_finite() {
                 Ok(v)
             } else {
-                Err(FoilError { field, problem: format!("must be positive and finite, got {v}") })
+                Err(ParamError::new(field, format!("must be positive and finite, got {v}")))
             }
         };
         let f = positive("frequency_hz", s.frequency_hz)?;
@@ -307,27 +298,27 @@ impl FoilPair {
                 "{} Hz is outside the plausible range [{MIN_FREQUENCY_HZ}, {MAX_FREQUENCY_HZ}] Hz (a flap period from 10 ms to 100 s)",
                 crate::config::number(f)
             );
-            return Err(FoilError { field: "frequency_hz", problem });
+            return Err(ParamError::new("frequency_hz", problem));
         }
         if !(st_star_ok(s.st_star)) {
             let problem = format!("{} is outside the plausible range (0, {MAX_ST}]", s.st_star);
-            return Err(FoilError { field: "st_star", problem });
+            return Err(ParamError::new("st_star", problem));
         }
         let st_max = positive("st_max", s.st_max)?;
         let a_travel = positive("a_max_m", s.a_max)?;
         if !(s.tip_acceleration_max > 0.0) {
             let problem = format!("must be positive, got {}", s.tip_acceleration_max);
-            return Err(FoilError { field: "tip_acceleration_max", problem });
+            return Err(ParamError::new("tip_acceleration_max", problem));
         }
         // Eq. (38) sets A = U St / f; the drive's tip-acceleration limit caps it at f.
         let a_max = a_travel.min(travel_for_acceleration(f, s.tip_acceleration_max));
         let st_star = positive("st_star", s.st_star)?;
         let speed = positive("speed", s.speed)?;
         if !s.phase.is_finite() {
-            return Err(FoilError { field: "phase_deg", problem: format!("must be finite, got {}", s.phase) });
+            return Err(ParamError::new("phase_deg", format!("must be finite, got {}", s.phase)));
         }
         if st_star > st_max {
-            return Err(FoilError { field: "st_star", problem: format!("must not exceed st_max = {st_max}") });
+            return Err(ParamError::new("st_star", format!("must not exceed st_max = {st_max}")));
         }
         let pair = Self {
             model,
@@ -340,7 +331,7 @@ impl FoilPair {
         };
         if pair.tip_travel(st_star) > a_travel {
             let problem = format!("the operating point needs A* = {:.4} m", pair.tip_travel(st_star));
-            return Err(FoilError { field: "a_max_m", problem });
+            return Err(ParamError::new("a_max_m", problem));
         }
         if pair.tip_travel(st_star) > a_max {
             let problem = format!(
@@ -350,13 +341,13 @@ impl FoilPair {
                 tip_acceleration(f, pair.tip_travel(st_star)),
                 crate::config::number(s.tip_acceleration_max)
             );
-            return Err(FoilError { field: "st_star", problem });
+            return Err(ParamError::new("st_star", problem));
         }
         if let FoilCoefficientModel::Tabulated(t) = &pair.model {
             let (lo, hi) = t.range();
             if st_max > hi || lo > 0.0 {
                 let problem = format!("the foil table covers St {lo}..{hi}; it must cover 0..st_max = {st_max}");
-                return Err(FoilError { field: "st_max", problem });
+                return Err(ParamError::new("st_max", problem));
             }
         }
         Ok(pair)

@@ -410,11 +410,7 @@ impl Scenario {
             }
         };
         let actuator = CamberActuator::new(max, rate, lag).map_err(|e| {
-            let field = match &e {
-                crate::vehicle::ActuatorError::NotPositive { field, .. } => *field,
-                _ => "rate_max_m_s",
-            };
-            let (f, name) = where_(field);
+            let (f, name) = where_(e.field);
             ConfigError::invalid(&f, name, e.to_string())
         })?;
         let trim = plant.trim_camber();

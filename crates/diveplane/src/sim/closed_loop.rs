@@ -202,11 +202,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let reference = self.command.model_states();
         let len = 4 + act + aux.len() + reference;
         if len > MAX_STATES {
-            return Err(ControlError::BadGain {
-                name: "law states",
-                requirement: "at most 11 per depth law",
-                value: aux.len() as f64,
-            });
+            return Err(ControlError::TooManyStates { states: aux.len(), max: MAX_STATES - len + aux.len() });
         }
         self.names = [""; MAX_STATES];
         self.names[..4].copy_from_slice(&STATE_NAMES);

@@ -8,23 +8,7 @@
 //! ```
 //! The foils' limits (Strouhal range, tip travel) are those of [`crate::foils::FoilPair`].
 
-/// A camber actuator setting that cannot be used.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ActuatorError {
-    /// A limit that is not positive and finite; `field` is the vehicle file's field name.
-    #[error("{field} must be positive and finite, got {value}")]
-    NotPositive {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A rate limit without a servo lag to apply it to.
-    #[error("a camber rate limit needs a servo time constant (lag_s)")]
-    RateWithoutLag,
-}
-
+use crate::param::ParamError;
 /// The camber actuator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CamberActuator {
@@ -47,16 +31,21 @@ impl CamberActuator {
 
     /// An actuator with an optional magnitude limit δ_max (m), rate limit δ'_max (m/s) and
     /// servo time constant τ (s). A rate limit needs a lag.
-    pub fn new(max: Option<f64>, rate_max: Option<f64>, lag: Option<f64>) -> Result<Self, ActuatorError> {
+    pub fn new(max: Option<f64>, rate_max: Option<f64>, lag: Option<f64>) -> Result<Self, ParamError> {
         let check = |field, v: Option<f64>| match v {
-            Some(value) if !(value > 0.0 && value.is_finite()) => Err(ActuatorError::NotPositive { field, value }),
+            Some(value) if !(value > 0.0 && value.is_finite()) => {
+                Err(ParamError::requires(field, "positive and finite", value))
+            }
             _ => Ok(v),
         };
         let max = check("max_m", max)?.unwrap_or(f64::INFINITY);
         let rate_max = check("rate_max_m_s", rate_max)?;
         let lag = check("lag_s", lag)?;
         if rate_max.is_some() && lag.is_none() {
-            return Err(ActuatorError::RateWithoutLag);
+            return Err(ParamError::new(
+                "rate_max_m_s",
+                "is a camber rate limit, which needs a servo time constant (lag_s)",
+            ));
         }
         Ok(Self { max, rate_max: rate_max.unwrap_or(f64::INFINITY), lag })
     }
@@ -127,10 +116,13 @@ mod tests {
     fn bad_limits_are_refused() {
         assert_eq!(
             CamberActuator::new(Some(0.0), None, None),
-            Err(ActuatorError::NotPositive { field: "max_m", value: 0.0 })
+            Err(ParamError::requires("max_m", "positive and finite", 0.0))
         );
         assert!(CamberActuator::new(Some(f64::INFINITY), None, None).is_err());
-        assert_eq!(CamberActuator::new(None, Some(0.1), None), Err(ActuatorError::RateWithoutLag));
+        assert_eq!(
+            CamberActuator::new(None, Some(0.1), None),
+            Err(ParamError::new("rate_max_m_s", "is a camber rate limit, which needs a servo time constant (lag_s)"))
+        );
         assert!(CamberActuator::new(None, None, Some(f64::NAN)).is_err());
     }
 }

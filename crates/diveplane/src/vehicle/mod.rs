@@ -10,7 +10,7 @@ mod model;
 mod params;
 mod wave_loads;
 
-pub use actuator::{ActuatorError, CamberActuator};
+pub use actuator::CamberActuator;
 pub use appendages::{
     fin_derivatives, fin_downwash, foil_derivatives, helmbold, k_incidence, k_wing_body, Breakdown, Derivatives,
     FoilPlanform,

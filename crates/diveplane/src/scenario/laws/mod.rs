@@ -145,12 +145,11 @@ fn no_feedforward() -> FeedforwardSpec {
     FeedforwardSpec::None
 }
 
-/// A [`ControlError`] as an error on the field it names, under `prefix`.
+/// A [`ControlError`] as an error on the field it names, under the law's table `prefix`.
 pub(super) fn control_error(path: &Path, prefix: &str, e: ControlError) -> ConfigError {
     let field = match &e {
         ControlError::NotHurwitz { .. } => format!("{prefix}.lambda_0/lambda_1/lambda_2"),
-        ControlError::BadGain { name, .. } if name.contains('.') && !name.starts_with("switching") => name.to_string(),
-        ControlError::BadGain { name, .. } => format!("{prefix}.{name}"),
+        ControlError::Param(p) => format!("{prefix}.{}", p.field),
         _ => prefix.to_string(),
     };
     ConfigError::invalid(path, field, e.to_string())

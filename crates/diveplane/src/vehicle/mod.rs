@@ -8,6 +8,7 @@ mod crossflow;
 mod fin;
 mod model;
 mod params;
+mod validation;
 mod wave_loads;
 
 pub use actuator::CamberActuator;
@@ -20,7 +21,7 @@ pub use fin::FinPlanform;
 pub use model::{idx, Forcing, VehicleModel, STATE_NAMES};
 pub use params::{
     ActuatorParams, Camber, CamberActuatorParams, Crossflow, FinParams, FoilModelKind, FoilsParams, Hydrodynamics,
-    Limits, MassProperties, Param, Reference, Source, Stations, VehicleParams, DEFAULT_RATED_DEPTH_M, MAX_STATIONS,
-    PLAUSIBLE, SCALABLE,
+    Limits, MassProperties, Param, Reference, Source, Stations, VehicleParams, MAX_STATIONS, SCALABLE,
 };
+pub use validation::{DEFAULT_RATED_DEPTH_M, PLAUSIBLE};
 pub use wave_loads::FlowKinematics;

@@ -143,7 +143,7 @@ fn law_parameters(scenario: &Scenario) -> Result<Vec<Parameter>> {
         }
         ControllerSpec::Combined(s) => match &s.depth {
             diveplane::scenario::DepthSpec::AdaptiveSliding(d) => {
-                let phi = d.boundary_layer_m_s.context("tuning needs controller.depth.boundary_layer_m_s")?;
+                let phi = d.boundary_layer.context("tuning needs controller.depth.boundary_layer_m_s")?;
                 // The sixth parameter: the pitch law's c_1 when the foils are active, the
                 // wave-adaptation gain L_2 of Eq. (17) when they are held.
                 let sixth = match &s.pitch {

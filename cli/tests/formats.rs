@@ -17,6 +17,11 @@ const SCHEMAS: [(&str, &[&str]); 3] = [
             "crates/diveplane/src/scenario/file.rs",
             "crates/diveplane/src/scenario/laws/",
             "crates/diveplane/src/disturbance/",
+            // The laws whose settings are their own file tables.
+            "crates/diveplane/src/control/adaptive_sliding.rs",
+            "crates/diveplane/src/control/adaptive_predictive.rs",
+            "crates/diveplane/src/control/feedforward.rs",
+            "crates/diveplane/src/control/lqr.rs",
         ],
     ),
     ("Vehicle file", &["crates/diveplane/src/vehicle/params.rs"]),

@@ -11,8 +11,10 @@ use super::law::{PitchLaw, PitchRequest};
 use super::pitch_model::Predictor;
 use super::ControlError;
 
-/// Settings of the estimator and the law.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the estimator and the law, as a scenario's
+/// `[controller.pitch] law = "adaptive_predictive"` gives them.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct PredictiveSettings {
     /// a(k) of Eq. (37), constant, 0 < a < 2.
     pub a_gain: f64,
@@ -20,8 +22,13 @@ pub struct PredictiveSettings {
     pub c1: f64,
     /// lambda_d >= 0 of Eq. (34).
     pub lambda_d: f64,
-    /// Whether Eq. (37) runs (false: fixed nominal parameters).
+    /// Whether Eq. (37) runs (default true; false: fixed nominal parameters).
+    #[serde(default = "adapts")]
     pub adapt: bool,
+}
+
+fn adapts() -> bool {
+    true
 }
 
 impl Default for PredictiveSettings {

@@ -28,33 +28,50 @@ pub enum FoilFeedforward {
     CycleMean,
 }
 
-/// Gains of Eq. (13)-(19).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Gains of Eq. (13)-(19) and the initial estimates, as a scenario's
+/// `[controller.depth] law = "adaptive_sliding"` gives them.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct SlidingGains {
-    /// lambda > 0 of Eq. (9) (1/s).
+    /// lambda > 0 of Eq. (9), S = e' + lambda e (1/s).
     pub lambda: f64,
     /// mu > 0 of Eq. (13) (1/s).
     pub mu: f64,
     /// k_1 >= |Delta alpha| bound of Eq. (19) (m of camber).
     pub k1: f64,
-    /// epsilon > 0 of Eq. (18) (m of camber).
+    /// epsilon > 0 of Eq. (18), K = k_1 + epsilon (m of camber).
     pub epsilon: f64,
     /// Optional boundary layer phi (m/s): sat(S/phi) instead of sgn(S).
+    #[serde(default, rename = "boundary_layer_m_s")]
     pub boundary_layer: Option<f64>,
-    /// L_1 (diagonal) of Eq. (15)-(17).
+    /// L_1 (diagonal) of Eq. (15)-(17), for eta on psi = (w, q, sin theta).
     pub l1: [f64; 3],
-    /// L_2.
+    /// L_2, for F_d1.
     pub l2: f64,
-    /// L_3.
+    /// L_3, for F_d2.
     pub l3: f64,
     /// Known wave frequency omega_o (rad/s).
+    #[serde(rename = "wave_frequency_rad_s")]
     pub omega_o: f64,
-    /// Which foil forcing is fed forward.
+    /// Which foil forcing Eq. (13) cancels: `instantaneous` (as printed) or `cycle_mean`.
+    #[serde(default)]
     pub foil_feedforward: FoilFeedforward,
     /// Bounds on |eta^_1..3|, |F^_d1|, |F^_d2| (projection onto a box); None: unbounded.
+    #[serde(default)]
     pub estimate_max: Option<[f64; ESTIMATES]>,
-    /// Hold the adaptation of Eq. (17) while the camber actuator is past its limit.
+    /// Hold the adaptation of Eq. (17) while the camber actuator is past its limit (default true).
+    #[serde(default = "held")]
     pub anti_windup: bool,
+    /// Initial eta^ (default 0).
+    #[serde(default)]
+    pub initial_eta: [f64; 3],
+    /// Initial (F^_d1, F^_d2) (default 0).
+    #[serde(default)]
+    pub initial_fd: [f64; 2],
+}
+
+fn held() -> bool {
+    true
 }
 
 /// Number of adapted parameters: eta (3), F_d1, F_d2.
@@ -81,9 +98,11 @@ pub struct AdaptiveSliding {
 }
 
 impl AdaptiveSliding {
-    /// Builds the law with initial estimates (eta^, F^_d1, F^_d2); B_21 is the nominal
-    /// camber effectiveness on w'. Names in errors are the scenario's field names.
-    pub fn new(model: VehicleModel, gains: SlidingGains, initial: [f64; ESTIMATES]) -> Result<Self, ControlError> {
+    /// Builds the law, with its initial estimates (eta^, F^_d1, F^_d2) from `gains`; B_21 is
+    /// the nominal camber effectiveness on w'. Names in errors are the scenario's field names.
+    pub fn new(model: VehicleModel, gains: SlidingGains) -> Result<Self, ControlError> {
+        let (eta, fd) = (gains.initial_eta, gains.initial_fd);
+        let initial = [eta[0], eta[1], eta[2], fd[0], fd[1]];
         crate::param::positive("lambda", gains.lambda)?;
         crate::param::positive("mu", gains.mu)?;
         crate::param::positive("epsilon", gains.epsilon)?;
@@ -100,10 +119,9 @@ impl AdaptiveSliding {
         for v in gains.estimate_max.into_iter().flatten() {
             crate::param::positive("estimate_max", v)?;
         }
-        for v in initial {
-            if !v.is_finite() {
-                return Err(ControlError::Param(crate::param::ParamError::requires("initial_eta", "finite", v)));
-            }
+        for (i, v) in initial.into_iter().enumerate() {
+            let field = if i < 3 { "initial_eta" } else { "initial_fd" };
+            crate::param::finite(field, v)?;
         }
         let b21 = model.camber_column()[1];
         Ok(Self { model, b21, gains, initial })

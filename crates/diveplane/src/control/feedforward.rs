@@ -31,6 +31,17 @@ use super::ControlError;
 use crate::analysis::LinearAnalysis;
 use nalgebra::{SMatrix, SVector};
 
+/// Whether a law adds the reference feed-forward: a file's `feedforward = "none"` or
+/// `"reference"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FeedforwardMode {
+    /// Feedback only.
+    None,
+    /// The command's derivatives through the design model.
+    Reference,
+}
+
 /// The reference feed-forward of the module doc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReferenceFeedforward {

@@ -10,7 +10,7 @@
 //! `A_a' P + P A_a - P b_a R^-1 b_a' P + Q = 0` (Anderson & Moore, *Optimal Control: Linear
 //! Quadratic Methods*, 1990). Weights follow Bryson's rule (Bryson & Ho, *Applied Optimal
 //! Control*, 1975): `Q_ii = 1 / max_i^2`, `R = 1 / delta_max^2`, from the maxima of
-//! [`LqiWeights`].
+//! [`LqiSettings`].
 //!
 //! The CARE is solved by the matrix sign function of the Hamiltonian
 //! `H = [[A, -G], [-Q, -A']]`, `G = B R^-1 B'` (Roberts 1971; Byers 1987, determinant-scaled
@@ -206,9 +206,12 @@ fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), ControlE
     Ok(())
 }
 
-/// Bryson's-rule maxima of the LQI design: `Q = diag(1/max^2)`, `R = 1/max_camber^2`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LqiWeights {
+/// The LQI's settings, as a scenario's `kind = "lqi"` gives them: Bryson's-rule maxima of
+/// the design, `Q = diag(1/max^2)`, `R = 1/max_camber^2`, and the law's options. A field
+/// left out of the file takes its default.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LqiSettings {
     /// Largest acceptable depth error |z - y_r| (m); default 0.1.
     pub max_depth_error_m: f64,
     /// Largest acceptable heave velocity |w| (m/s); default 0.1.
@@ -225,9 +228,13 @@ pub struct LqiWeights {
     /// Anti-windup: hold the integral while |delta| exceeds the actuator's limit and
     /// integrating would push it further (conditional integration); default true.
     pub anti_windup: bool,
+    /// The reference feed-forward; default `"none"`.
+    pub feedforward: super::FeedforwardMode,
+    /// Clamp of the depth-error integral (m s); default none.
+    pub integral_max_m_s: Option<f64>,
 }
 
-impl Default for LqiWeights {
+impl Default for LqiSettings {
     fn default() -> Self {
         Self {
             max_depth_error_m: 0.1,
@@ -237,11 +244,13 @@ impl Default for LqiWeights {
             max_integral_m_s: 0.2,
             max_camber_m: 0.04,
             anti_windup: true,
+            feedforward: super::FeedforwardMode::None,
+            integral_max_m_s: None,
         }
     }
 }
 
-impl LqiWeights {
+impl LqiSettings {
     /// The diagonal of Q (on `(e, w, q, theta, ∫e)`) and R; refuses a non-positive maximum.
     pub fn matrices(&self) -> Result<([f64; 5], f64), ControlError> {
         let maxima = [
@@ -265,14 +274,15 @@ impl LqiWeights {
 pub struct LqiDepth {
     gain: [f64; 5],
     riccati: Matrix5,
-    weights: LqiWeights,
+    weights: LqiSettings,
     feedforward: Option<ReferenceFeedforward>,
     integral_max: f64,
 }
 
 impl LqiDepth {
-    /// Designs the law on the linear model of `analysis` with Bryson weights.
-    pub fn new(analysis: &LinearAnalysis, weights: LqiWeights) -> Result<Self, ControlError> {
+    /// Designs the law on the linear model of `analysis` with Bryson weights, with the
+    /// feed-forward and the integral clamp that `weights` asks for.
+    pub fn new(analysis: &LinearAnalysis, weights: LqiSettings) -> Result<Self, ControlError> {
         let (qd, r) = weights.matrices()?;
         let (a, b) = augmented_design(analysis);
         let ad = DMatrix::from_column_slice(5, 5, a.as_slice());
@@ -282,7 +292,12 @@ impl LqiDepth {
         let p = solve_care(&ad, &bd, &q, &rd)?;
         let riccati = Matrix5::from_column_slice(p.as_slice());
         let k = riccati * b / r;
-        Ok(Self { gain: k.into(), riccati, weights, feedforward: None, integral_max: f64::INFINITY })
+        let law = Self { gain: k.into(), riccati, weights, feedforward: None, integral_max: f64::INFINITY };
+        let feedforward = match weights.feedforward {
+            super::FeedforwardMode::None => None,
+            super::FeedforwardMode::Reference => Some(ReferenceFeedforward::new(analysis)?),
+        };
+        law.with_feedforward(feedforward).with_integral_max(weights.integral_max_m_s.unwrap_or(f64::INFINITY))
     }
 
     /// Adds (or removes, with `None`) the reference feed-forward.
@@ -306,7 +321,7 @@ impl LqiDepth {
         &self.riccati
     }
     /// The weights it was designed with.
-    pub fn weights(&self) -> &LqiWeights {
+    pub fn weights(&self) -> &LqiSettings {
         &self.weights
     }
 }
@@ -399,23 +414,23 @@ mod tests {
         // Q = 0 on an oscillator: an undetectable imaginary-axis mode.
         let osc = m(2, 2, &[0.0, 1.0, -1.0, 0.0]);
         assert_eq!(name(solve_care(&osc, &b, &DMatrix::zeros(2, 2), &m(1, 1, &[1.0])).unwrap_err()), "q");
-        let w = LqiWeights { max_pitch_rad: 0.0, ..LqiWeights::default() };
+        let w = LqiSettings { max_pitch_rad: 0.0, ..LqiSettings::default() };
         let analysis = analyze(&paper()).unwrap();
         assert_eq!(name(LqiDepth::new(&analysis, w).unwrap_err()), "max_pitch_rad");
-        let w = LqiWeights { max_camber_m: f64::NAN, ..LqiWeights::default() };
+        let w = LqiSettings { max_camber_m: f64::NAN, ..LqiSettings::default() };
         assert_eq!(name(LqiDepth::new(&analysis, w).unwrap_err()), "max_camber_m");
     }
 
     #[test]
     fn paper_design_is_hurwitz_with_a_small_residual() {
         let analysis = analyze(&paper()).unwrap();
-        let law = LqiDepth::new(&analysis, LqiWeights::default()).unwrap();
+        let law = LqiDepth::new(&analysis, LqiSettings::default()).unwrap();
         let (a, b) = augmented_design(&analysis);
         let k = Vector5::from(law.gain());
         let acl = a - b * k.transpose();
         let abscissa = spectral_abscissa(&DMatrix::from_column_slice(5, 5, acl.as_slice()));
         assert!(abscissa < -0.1, "closed loop abscissa {abscissa}");
-        let (qd, r) = LqiWeights::default().matrices().unwrap();
+        let (qd, r) = LqiSettings::default().matrices().unwrap();
         let res = care_residual(
             &DMatrix::from_column_slice(5, 5, a.as_slice()),
             &DMatrix::from_column_slice(5, 1, b.as_slice()),
@@ -434,7 +449,7 @@ mod tests {
     fn lqi_takes_the_paper_vehicle_to_one_metre() {
         let plant = paper();
         let analysis = analyze(&plant).unwrap();
-        let law = LqiDepth::new(&analysis, LqiWeights::default()).unwrap();
+        let law = LqiDepth::new(&analysis, LqiSettings::default()).unwrap();
         let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
         let run = ClosedLoop::new(plant, law, command).unwrap().run::<_, 9>(
             Rk4::new(1e-3),

@@ -18,7 +18,7 @@ pub use adaptive_predictive::{AdaptivePredictive, PredictiveSettings};
 pub use adaptive_sliding::{AdaptiveSliding, FoilFeedforward, SlidingGains};
 pub use command::CommandGenerator;
 pub use dorsal_only::{DorsalOnlyController, DorsalOnlyGains, DorsalOutput, LieTerms, Switching};
-pub use feedforward::ReferenceFeedforward;
+pub use feedforward::{FeedforwardMode, ReferenceFeedforward};
 pub use governor::{GovernorSettings, ReferenceGovernor};
 pub use law::{DepthCommand, DepthInput, DepthLaw, FoilForcing, HeldFoils, PitchLaw, PitchRequest};
 

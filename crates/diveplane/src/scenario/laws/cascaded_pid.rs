@@ -4,7 +4,7 @@
 
 use super::{
     control_error, feedforward, gain, in_range, integral_max, invalid, no_feedforward, BuildContext, BuiltController,
-    ControllerKind, FeedforwardSpec, ScenarioDepthLaw, BANDWIDTH_MAX,
+    ControllerKind, FeedforwardMode, ScenarioDepthLaw, BANDWIDTH_MAX,
 };
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
@@ -25,7 +25,7 @@ pub struct CascadedPidSpec {
     pub theta_max_rad: f64,
     /// Reference feed-forward (default `"none"`).
     #[serde(default = "no_feedforward")]
-    pub feedforward: FeedforwardSpec,
+    pub feedforward: FeedforwardMode,
     /// kpz, rad of pitch set point per m (default: the tuning rule's).
     #[serde(default)]
     pub kpz: Option<f64>,

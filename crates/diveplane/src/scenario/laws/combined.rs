@@ -3,8 +3,9 @@
 //! `[foils]` (Eq. 3-4).
 
 use super::{adaptive_predictive, adaptive_sliding, dorsal_only, reference_feedforward, reference_only};
-use super::{BuildContext, BuiltController, ControllerKind, FeedforwardSpec, PitchPart, ScenarioPitchLaw};
-use super::{DorsalOnlySpec, PredictiveSpec, SlidingSpec};
+use super::{BuildContext, BuiltController, ControllerKind, FeedforwardMode, PitchPart, ScenarioPitchLaw};
+use super::DorsalOnlySpec;
+use crate::control::{PredictiveSettings, SlidingGains};
 use crate::config::ConfigError;
 use crate::control::pitch_model::PitchModel;
 use crate::control::HeldFoils;
@@ -31,7 +32,7 @@ pub struct CombinedSpec {
     /// Reference feed-forward: Eq. (13) is written in the command's derivatives, so only
     /// `"reference"` applies (default `"reference"`).
     #[serde(default = "reference_feedforward")]
-    pub feedforward: FeedforwardSpec,
+    pub feedforward: FeedforwardMode,
     /// The dorsal-fin depth law.
     pub depth: DepthSpec,
     /// The caudal-foil pitch law.
@@ -43,7 +44,7 @@ pub struct CombinedSpec {
 #[serde(tag = "law", rename_all = "snake_case")]
 pub enum DepthSpec {
     /// Eq. (9)-(20).
-    AdaptiveSliding(SlidingSpec),
+    AdaptiveSliding(SlidingGains),
     /// Eq. (56) (the baseline that needs no pitch control).
     DorsalOnly(DorsalOnlySpec),
 }
@@ -55,7 +56,7 @@ pub enum PitchSpec {
     /// Foils held at St*: no pitch control.
     Held,
     /// Eq. (34)-(38).
-    AdaptivePredictive(PredictiveSpec),
+    AdaptivePredictive(PredictiveSettings),
 }
 
 impl ControllerKind for CombinedSpec {

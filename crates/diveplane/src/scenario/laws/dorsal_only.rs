@@ -3,7 +3,7 @@
 //! combined controller (`[controller.depth] law = "dorsal_only"`).
 
 use super::{control_error, reference_feedforward, reference_only, BuildContext, BuiltController, ControllerKind};
-use super::{FeedforwardSpec, ScenarioDepthLaw};
+use super::{FeedforwardMode, ScenarioDepthLaw};
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
 use crate::control::{DorsalOnlyController, DorsalOnlyGains, Switching};
@@ -50,7 +50,7 @@ pub struct DorsalOnlySpec {
     /// Reference feed-forward: Eq. (56) is written in the command's derivatives, so only
     /// `"reference"` applies (default `"reference"`).
     #[serde(default = "reference_feedforward")]
-    pub feedforward: FeedforwardSpec,
+    pub feedforward: FeedforwardMode,
 }
 
 impl ControllerKind for DorsalOnlySpec {

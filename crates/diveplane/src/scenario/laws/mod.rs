@@ -8,8 +8,6 @@ mod adaptive_predictive;
 mod adaptive_sliding;
 mod runtime;
 
-pub use adaptive_predictive::PredictiveSpec;
-pub use adaptive_sliding::SlidingSpec;
 pub use combined::{CombinedSpec, DepthSpec, PitchSpec};
 pub use dorsal_only::{DorsalOnlySpec, SwitchingSpec};
 pub use runtime::{ScenarioDepthLaw, ScenarioPitchLaw, SceneLaw};
@@ -18,7 +16,7 @@ use super::file::ScenarioFile;
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
 use crate::control::pitch_model::PitchModel;
-use crate::control::{ControlError, ReferenceFeedforward};
+use crate::control::{ControlError, FeedforwardMode, ReferenceFeedforward};
 use crate::foils::FoilPair;
 use crate::sim::PitchSetpoint;
 use crate::vehicle::{VehicleModel, VehicleParams};
@@ -106,11 +104,10 @@ controllers! {
     /// Baseline: the cascaded depth-to-pitch PID, caudal fins inactive.
     cascaded_pid::CascadedPidSpec => CascadedPid,
     /// Baseline: LQI on the design model (Bryson weights), caudal fins inactive.
-    lqi::LqiSpec => Lqi,
+    lqi::LqiSettings => Lqi,
 }
 
 pub use cascaded_pid::CascadedPidSpec;
-pub use lqi::LqiSpec;
 pub use pid::PidSpec;
 
 impl ControllerSpec {
@@ -128,21 +125,11 @@ impl ControllerSpec {
     }
 }
 
-/// The reference feed-forward option every law has (`crate::control::feedforward`).
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FeedforwardSpec {
-    /// Feedback only.
-    None,
-    /// The command's derivatives through the design model.
-    Reference,
+fn reference_feedforward() -> FeedforwardMode {
+    FeedforwardMode::Reference
 }
-
-fn reference_feedforward() -> FeedforwardSpec {
-    FeedforwardSpec::Reference
-}
-fn no_feedforward() -> FeedforwardSpec {
-    FeedforwardSpec::None
+fn no_feedforward() -> FeedforwardMode {
+    FeedforwardMode::None
 }
 
 /// A [`ControlError`] as an error on the field it names, under the law's table `prefix`.
@@ -156,10 +143,10 @@ pub(super) fn control_error(path: &Path, prefix: &str, e: ControlError) -> Confi
 }
 
 /// Refuses `feedforward = "none"` for a law written in the command's derivatives.
-fn reference_only(path: &Path, field: &str, mode: FeedforwardSpec) -> Result<(), ConfigError> {
+fn reference_only(path: &Path, field: &str, mode: FeedforwardMode) -> Result<(), ConfigError> {
     match mode {
-        FeedforwardSpec::Reference => Ok(()),
-        FeedforwardSpec::None => Err(ConfigError::invalid(
+        FeedforwardMode::Reference => Ok(()),
+        FeedforwardMode::None => Err(ConfigError::invalid(
             path,
             field,
             "this law's sliding surface is written in the command's derivatives, so only \"reference\" applies",
@@ -207,12 +194,12 @@ fn integral_max(path: &Path, given: Option<f64>) -> Result<f64, ConfigError> {
 
 fn feedforward(
     path: &Path,
-    mode: FeedforwardSpec,
+    mode: FeedforwardMode,
     analysis: &LinearAnalysis,
 ) -> Result<Option<ReferenceFeedforward>, ConfigError> {
     match mode {
-        FeedforwardSpec::None => Ok(None),
-        FeedforwardSpec::Reference => {
+        FeedforwardMode::None => Ok(None),
+        FeedforwardMode::Reference => {
             ReferenceFeedforward::new(analysis).map(Some).map_err(|e| control_error(path, "controller", e))
         }
     }

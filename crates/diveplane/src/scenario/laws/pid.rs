@@ -5,7 +5,7 @@
 
 use super::{
     control_error, feedforward, gain, in_range, integral_max, no_feedforward, BuildContext, BuiltController,
-    ControllerKind, FeedforwardSpec, ScenarioDepthLaw, BANDWIDTH_MAX, TAU_D_MAX_S,
+    ControllerKind, FeedforwardMode, ScenarioDepthLaw, BANDWIDTH_MAX, TAU_D_MAX_S,
 };
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
@@ -23,7 +23,7 @@ pub struct PidSpec {
     pub bandwidth_rad_s: f64,
     /// Reference feed-forward (default `"none"`).
     #[serde(default = "no_feedforward")]
-    pub feedforward: FeedforwardSpec,
+    pub feedforward: FeedforwardMode,
     /// kp, m of camber per m (default: the tuning rule's).
     #[serde(default)]
     pub kp: Option<f64>,

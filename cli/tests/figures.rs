@@ -2,12 +2,8 @@
 //! curves stay inside their plotting areas, steep noisy curves are drawn in one piece
 //! (split only at a NaN), many series get distinct colours, and no tick reads "-0".
 
-#[path = "../src/render.rs"]
-#[allow(dead_code)]
-mod render;
-
 use diveplane::output::panels::{Panel, Series};
-use render::{PanelBoxes, PixelRect};
+use diveplane_cli::render::{self, PanelBoxes, PixelRect};
 
 const BLUE: [u8; 3] = [31, 119, 180];
 const ORANGE: [u8; 3] = [255, 127, 14];

@@ -6,6 +6,8 @@ use diveplane::scenario::{PaperValue, Summary};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
+pub(crate) mod tuned;
+
 /// The paper's printed zeros and C~ (Section "Simulation Results").
 pub const PAPER_MU1: f64 = 4.5325;
 /// mu2 as printed.

@@ -16,7 +16,7 @@
 //!   physical vehicle), every run under the vehicle's actuator limits; a run that stops
 //!   (divergence, b* collapse) or a law that cannot be built (e.g. a non-Hurwitz Pi(s))
 //!   costs [`FAILED_RUN_COST`] per run.
-//! - **Optimiser**: [`crate::optimise::minimise`] (the start point, a Latin hypercube,
+//! - **Optimiser**: [`optimise::minimise`] (the start point, a Latin hypercube,
 //!   then Nelder-Mead), the same evaluation budget for every law.
 //! - **Held out**: random seas with seeds [`HELD_OUT_SEEDS`] on every plant, and the
 //!   conditions without random phases on the other plants (the +-25 % plants are never seen in training).
@@ -33,24 +33,26 @@ use diveplane::scenario::{ControllerSpec, Scenario, ScenarioFile};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+mod optimise;
+
 /// Sea seeds of the training set.
-pub const TRAIN_SEEDS: [u64; 2] = [1, 2];
+pub(crate) const TRAIN_SEEDS: [u64; 2] = [1, 2];
 /// Sea seeds of the held-out set (on every plant).
-pub const HELD_OUT_SEEDS: [u64; 3] = [4, 5, 6];
+pub(crate) const HELD_OUT_SEEDS: [u64; 3] = [4, 5, 6];
 /// Depth-error scale of the objective (m): 1 cm of max depth error costs 1.
-pub const DEPTH_SCALE_M: f64 = 0.01;
+pub(crate) const DEPTH_SCALE_M: f64 = 0.01;
 /// Cost of a run that stops or a law that cannot be built (per run).
-pub const FAILED_RUN_COST: f64 = 1000.0;
+pub(crate) const FAILED_RUN_COST: f64 = 1000.0;
 /// Camber scale when the vehicle has no camber limit (m): the physical fin's 40 mm.
-pub const CAMBER_SCALE_M: f64 = 0.04;
+pub(crate) const CAMBER_SCALE_M: f64 = 0.04;
 /// Default evaluation budget per law.
 pub const DEFAULT_BUDGET: u64 = 30;
 /// Gains range over this factor either side of the untuned value.
-pub const GAIN_DECADES: f64 = 2.0;
+pub(crate) const GAIN_DECADES: f64 = 2.0;
 
 /// One free parameter: a dotted scenario key, its sign, and log bounds on its magnitude.
 #[derive(Clone, Debug)]
-pub struct Parameter {
+pub(crate) struct Parameter {
     /// The scenario key (as for `--set`).
     pub key: String,
     /// The untuned value.
@@ -79,7 +81,7 @@ impl Parameter {
 }
 
 /// The free parameters of the law of `scenario`, at their untuned values.
-pub fn free_parameters(scenario: &Scenario) -> Result<Vec<Parameter>> {
+pub(crate) fn free_parameters(scenario: &Scenario) -> Result<Vec<Parameter>> {
     let params = law_parameters(scenario)?;
     // A log-space search cannot start from zero: the file must give a nonzero value.
     if let Some(p) = params.iter().find(|p| !(p.start.is_finite() && p.start != 0.0)) {
@@ -167,7 +169,7 @@ fn law_parameters(scenario: &Scenario) -> Result<Vec<Parameter>> {
 }
 
 /// The cost of one run's outcome (see the module doc).
-pub fn run_cost(outcome: &Result<(f64, f64, f64), String>) -> f64 {
+pub(crate) fn run_cost(outcome: &Result<(f64, f64, f64), String>) -> f64 {
     match outcome {
         Ok((max_err, rms, limit)) => max_err / DEPTH_SCALE_M + rms / limit,
         Err(_) => FAILED_RUN_COST,
@@ -224,7 +226,7 @@ fn with_parameters(law: &toml::Value, params: &[Parameter], u: &[f64], baseline:
 }
 
 /// The result of tuning one law.
-pub struct Tuned {
+pub(crate) struct Tuned {
     /// The tuned scenario file's text, header included.
     pub text: String,
     /// Training objective at the start and at the tuned point.
@@ -234,7 +236,7 @@ pub struct Tuned {
 }
 
 /// Tunes the law of `scenario_path` on the conditions of `spec_path`.
-pub fn tune(scenario_path: &Path, spec_path: &Path, budget: usize, seed: u64, threads: usize) -> Result<Tuned> {
+pub(crate) fn tune(scenario_path: &Path, spec_path: &Path, budget: usize, seed: u64, threads: usize) -> Result<Tuned> {
     let spec: Spec = load_toml(spec_path)?;
     if spec.plants.is_empty() || spec.conditions.is_empty() {
         bail!("{}: the spec needs a plant and a condition", spec_path.display());
@@ -255,7 +257,7 @@ pub fn tune(scenario_path: &Path, spec_path: &Path, budget: usize, seed: u64, th
             Err(_) => FAILED_RUN_COST,
         }
     };
-    let best = crate::optimise::minimise(cost, &start, budget, seed);
+    let best = optimise::minimise(cost, &start, budget, seed);
     let tuned = with_parameters(&law, &params, &best.x, baseline)?;
     let start_law = with_parameters(&law, &params, &start, baseline)?;
     let held_start = evaluate(scenario_path, &job_sets(&spec, &start_law)?.1, threads);
@@ -399,5 +401,4 @@ pub fn command(
 }
 
 #[cfg(test)]
-#[path = "tune_tests.rs"]
 mod tests;

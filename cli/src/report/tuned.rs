@@ -1,5 +1,5 @@
 //! The report's tuned comparison: every law of `sweeps/comparison.toml` before and after
-//! the one tuning procedure of `diveplane tune` (cli/src/tune.rs), side by side, with the
+//! the one tuning procedure of `diveplane tune` (cli/src/commands/tune.rs), side by side, with the
 //! procedure, the held-out result from each tuned file's header, and a plain statement,
 //! computed from the table, of where the paper's laws win and lose.
 

@@ -1,0 +1,235 @@
+//! The command line's clap definitions: every subcommand, its flags and their help texts.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// The parsed command line.
+// A doc comment here would become clap's long `--help` text; `about` is the text instead.
+#[allow(missing_docs)]
+#[derive(Parser)]
+#[command(name = "diveplane", version, about = "Dive-plane simulation and fin control (Singh & Bandyopadhyay 1999)")]
+#[command(
+    after_help = "Examples:\n  diveplane paper\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/fig3\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/fig3 --force --set command.lambda_c=0.6\n\nFile formats (scenario, vehicle, sweep): docs/formats.md"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+impl Cli {
+    /// The subcommand given.
+    pub fn into_command(self) -> Command {
+        self.command
+    }
+}
+
+/// Help text of `--force`, shared by every command that writes a folder.
+const FORCE_HELP: &str = "Replace a non-empty --out: the new output is written into a fresh sibling folder that then replaces the old one, so the folder never mixes two runs";
+
+/// Help text of `--set`.
+const SET_HELP: &str = "Override one value of the scenario file, KEY=VALUE with a dotted KEY and a TOML VALUE (e.g. command.lambda_c=0.6, controller.switching={ kind = \"sign\" }); repeatable";
+
+/// The subcommands; each variant's doc comment is its `--help` summary.
+#[derive(Subcommand)]
+pub enum Command {
+    /// Linear analysis of a vehicle (Eq. 40-43): A, b, poles, zeros, mu1, mu2, k_p, C~.
+    #[command(
+        after_help = "Examples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping"
+    )]
+    Analyze {
+        /// Vehicle file.
+        vehicle: PathBuf,
+        /// Print JSON only (with --pitch-model, the discrete model is its `pitch_model` key).
+        #[arg(long)]
+        json: bool,
+        /// Also print the discrete pitch model of Eq. (21)-(33) for the vehicle's foils.
+        #[arg(long)]
+        pitch_model: bool,
+        /// Flapping frequency f (Hz), for --pitch-model [default: 10, as in every scenario].
+        #[arg(long)]
+        frequency_hz: Option<f64>,
+        /// Operating point St*, for --pitch-model [default: 0.25].
+        #[arg(long)]
+        st_star: Option<f64>,
+        /// Flapping mode, for --pitch-model [default: clapping].
+        #[arg(long, value_enum)]
+        mode: Option<Mode>,
+        /// Pitch set point theta* (deg), for --pitch-model [default: 0].
+        #[arg(long)]
+        theta_star_deg: Option<f64>,
+    },
+    /// Simulate one scenario into a folder (timeseries.csv, summary.json, figure.png/svg) and print its summary.
+    #[command(
+        after_help = "summary.json is also printed to stdout. A run that stops early writes timeseries.partial.csv and its figure, no summary.json, and exits non-zero.\n\nExamples:\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/fig3\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/fig3 --force --set command.lambda_c=0.6 --set controller.k1=2"
+    )]
+    Run {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Output folder (must be absent or empty unless --force).
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
+        /// The `--set` overrides (their help text is SET_HELP).
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override, help = SET_HELP)]
+        set: Vec<(String, String)>,
+    },
+    /// Run every paper scenario, the combined and physical-vehicle ones and the trade-off sweep, and write report.md.
+    #[command(
+        after_help = "The default paths are those of the repository: when the working directory has no scenarios/paper, the repository is looked for above the working directory, then above the diveplane executable.\n\nExamples:\n  diveplane paper\n  diveplane paper --out results/paper --force\n  diveplane paper --scenarios scenarios/paper --out /tmp/paper"
+    )]
+    Paper {
+        /// Output folder [default: results/paper of the repository].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Folder of scenario files [default: scenarios/paper of the repository].
+        #[arg(long)]
+        scenarios: Option<PathBuf>,
+        /// Folder of the combined-control scenarios ("Beyond the paper") [default: scenarios/combined, skipped if absent].
+        #[arg(long)]
+        combined: Option<PathBuf>,
+        /// Folder of the physical-vehicle scenarios [default: scenarios/physical, skipped if absent].
+        #[arg(long)]
+        physical: Option<PathBuf>,
+        /// The wave-rejection trade-off sweep [default: sweeps/wave_tradeoff.toml, skipped if absent].
+        #[arg(long)]
+        tradeoff: Option<PathBuf>,
+        /// The law comparison [default: sweeps/comparison.toml, skipped if absent].
+        #[arg(long)]
+        comparison: Option<PathBuf>,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
+    },
+    /// Run a Monte-Carlo / grid sweep over a base scenario into DIR (runs.parquet, summary.json, figures).
+    #[command(
+        after_help = "Examples:\n  diveplane sweep sweeps/paper_uncertainty.toml --out out/pu --threads 8\n  diveplane sweep sweeps/paper_uncertainty.toml --out out/pu --resume\n  diveplane sweep sweeps/paper_uncertainty.toml --out shards/3 --shard 3/16 --csv"
+    )]
+    Sweep {
+        /// Sweep file.
+        sweep: PathBuf,
+        /// Output folder (must be absent or empty unless --force or --resume).
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only the ids with id % N == K.
+        #[arg(long, default_value = "0/1")]
+        shard: diveplane_sweep::Shard,
+        /// Continue an interrupted sweep in --out.
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
+        /// Also write runs.csv.
+        #[arg(long)]
+        csv: bool,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
+        /// Stop after this many new batches, as an interruption would (for tests).
+        #[arg(long, hide = true)]
+        stop_after_batches: Option<usize>,
+    },
+    /// Merge shard folders of one sweep into one runs.parquet, checking every id appears once.
+    #[command(after_help = "Example:\n  diveplane sweep-merge shards/0 shards/1 shards/2 --out merged")]
+    SweepMerge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder (must be absent or empty unless --force).
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
+    },
+    /// Print a dorsal-only scenario's model, controller and command as JSON (used by bench/).
+    #[command(after_help = "Example:\n  diveplane export-model scenarios/paper/fig3_nominal.toml > model.json")]
+    ExportModel {
+        /// Scenario file.
+        scenario: PathBuf,
+    },
+    /// Time repeated runs of a scenario and print seconds per run as JSON (used by bench/).
+    #[command(
+        after_help = "Examples:\n  diveplane time scenarios/paper/fig3_nominal.toml --repeat 20\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --timeseries /tmp/z.csv"
+    )]
+    Time {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Runs to time.
+        #[arg(long, default_value_t = 20)]
+        repeat: usize,
+        /// Use Dormand-Prince with this rtol (with --atol) instead of the file's integrator.
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Absolute tolerance with --rtol.
+        #[arg(long, default_value_t = 1e-10)]
+        atol: f64,
+        /// Write the last run's timeseries CSV to this file.
+        #[arg(long, value_name = "FILE", alias = "csv")]
+        timeseries: Option<PathBuf>,
+        /// The `--set` overrides (their help text is SET_HELP).
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override, help = SET_HELP)]
+        set: Vec<(String, String)>,
+    },
+    /// Tune a law of the comparison (or --all of them) by the one procedure of cli/src/tune.rs, into a scenario file.
+    #[command(
+        after_help = "The objective, training and held-out sets and bounds are in the tuned file's header.\n\nExamples:\n  diveplane tune scenarios/comparison/pid.toml --out /tmp/pid_tuned.toml --budget 48 --seed 1\n  diveplane tune --all --spec sweeps/comparison.toml --out scenarios/comparison/tuned --budget 48 --seed 1"
+    )]
+    Tune {
+        /// The law's scenario file (not with --all).
+        scenario: Option<PathBuf>,
+        /// The comparison spec whose conditions and plants make the training and held-out sets.
+        #[arg(long, default_value = "sweeps/comparison.toml")]
+        spec: PathBuf,
+        /// Tune every law of the spec; --out is then a folder.
+        #[arg(long)]
+        all: bool,
+        /// The tuned scenario file (with --all: the folder of them, one per law, named as the law's file).
+        #[arg(long)]
+        out: PathBuf,
+        /// Evaluations of the objective per law (each runs every training condition).
+        #[arg(long, default_value_t = crate::commands::tune::DEFAULT_BUDGET, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        budget: u64,
+        /// Seed of the optimiser.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Threads for the runs of one evaluation (results do not depend on it).
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: u64,
+    },
+    /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
+    #[command(
+        after_help = "Example:\n  diveplane calibrate scenarios/paper/fig3_nominal.toml --target-camber-mm 26.3"
+    )]
+    Calibrate {
+        /// Scenario file (normally scenarios/paper/fig3_nominal.toml).
+        scenario: PathBuf,
+        /// Target peak camber (mm) (the paper's delta_m = 26.3 mm for Fig. 3).
+        #[arg(long, default_value_t = 26.3)]
+        target_camber_mm: f64,
+        /// The `--set` overrides (their help text is SET_HELP).
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override, help = SET_HELP)]
+        set: Vec<(String, String)>,
+    },
+}
+
+/// `KEY=VALUE` of `--set`.
+pub(crate) fn parse_override(text: &str) -> Result<(String, String), String> {
+    let (key, value) = text.split_once('=').ok_or_else(|| format!("`{text}`: expected KEY=VALUE"))?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(format!("`{text}`: the key is empty"));
+    }
+    Ok((key.to_string(), value.trim().to_string()))
+}
+
+/// Flapping mode on the command line.
+// No doc comments on the variants: clap would print them as help of the possible values.
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Mode {
+    Clapping,
+    Waving,
+}

@@ -1,0 +1,206 @@
+//! `diveplane analyze`: the linear analysis of a vehicle (Eq. 40-43) and its hull, fin and
+//! foil derivatives, and with `--pitch-model` the discrete pitch model of Eq. (21)-(33).
+
+use crate::args::Mode;
+use crate::report;
+use anyhow::{bail, Context, Result};
+use diveplane::analysis::{analyze_plant, LinearAnalysis};
+use diveplane::control::pitch_model::PitchModel;
+use diveplane::foils::{FlapMode, FoilCoefficientModel, FoilPair, FoilSettings};
+use diveplane::vehicle::{VehicleModel, VehicleParams};
+use std::path::Path;
+
+/// The flags of `analyze --pitch-model`, as given (`None`: not given).
+pub struct PitchFlags {
+    /// `--pitch-model`.
+    pub pitch_model: bool,
+    /// `--frequency-hz`.
+    pub frequency_hz: Option<f64>,
+    /// `--st-star`.
+    pub st_star: Option<f64>,
+    /// `--mode`.
+    pub mode: Option<Mode>,
+    /// `--theta-star-deg`.
+    pub theta_star_deg: Option<f64>,
+}
+
+/// Options of `analyze --pitch-model`.
+struct PitchOptions {
+    frequency_hz: f64,
+    st_star: f64,
+    mode: FlapMode,
+    theta_star_deg: f64,
+}
+
+/// Prints the analysis of `vehicle` (JSON only with `as_json`); the operating-point flags
+/// are refused without `--pitch-model`.
+pub fn command(vehicle: &Path, as_json: bool, flags: PitchFlags) -> Result<()> {
+    let PitchFlags { pitch_model, frequency_hz, st_star, mode, theta_star_deg } = flags;
+    if !pitch_model {
+        let given = [
+            ("--frequency-hz", frequency_hz.is_some()),
+            ("--st-star", st_star.is_some()),
+            ("--mode", mode.is_some()),
+            ("--theta-star-deg", theta_star_deg.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+            bail!("{flag} needs --pitch-model (it sets the discrete pitch model's operating point)");
+        }
+    }
+    let mode = match mode.unwrap_or(Mode::Clapping) {
+        Mode::Clapping => FlapMode::Clapping,
+        Mode::Waving => FlapMode::Waving,
+    };
+    let pitch = pitch_model.then_some(PitchOptions {
+        frequency_hz: frequency_hz.unwrap_or(10.0),
+        st_star: st_star.unwrap_or(0.25),
+        mode,
+        theta_star_deg: theta_star_deg.unwrap_or(0.0),
+    });
+    analyze(vehicle, as_json, pitch)
+}
+
+fn load_analysis(vehicle: &Path) -> Result<(LinearAnalysis, diveplane::vehicle::Breakdown)> {
+    let params = VehicleParams::load(vehicle)?;
+    let model = VehicleModel::new(&params);
+    let r = analyze_plant(&model).with_context(|| format!("{}: linear analysis", vehicle.display()))?;
+    Ok((r, *model.breakdown()))
+}
+
+/// The hull, fin and foil rows of `diveplane analyze`.
+fn print_breakdown(b: &diveplane::vehicle::Breakdown) -> Result<()> {
+    outln!("derivatives in SI (Z_w N s/m, Z_q N s, M_w N s, M_q N m s; Z_wdot kg, Z_qdot kg m, M_wdot kg m, M_qdot kg m^2):");
+    outln!(
+        "  {:<6} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "",
+        "Z_w",
+        "Z_q",
+        "M_w",
+        "M_q",
+        "Z_wdot",
+        "Z_qdot",
+        "M_wdot",
+        "M_qdot"
+    );
+    for (name, d) in [("hull", b.hull), ("fins", b.fins), ("foils", b.foils), ("total", b.total())] {
+        outln!(
+            "  {name:<6} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
+            d.z_w,
+            d.z_q,
+            d.m_w,
+            d.m_q,
+            d.z_wdot,
+            d.z_qdot,
+            d.m_wdot,
+            d.m_qdot
+        );
+    }
+    if b.fins != diveplane::vehicle::Derivatives::default() {
+        outln!(
+            "fins: r/s = {:.4}, K_W(B) + K_B(W) = (1 + r/s)^2 = {:.4} (incidence), k_W(B) + k_B(W) = K_W(B) = {:.4} (camber, on Z_delta)",
+            b.fin_tau, b.fin_k_incidence, b.fin_k_camber
+        );
+    }
+    if b.foils != diveplane::vehicle::Derivatives::default() {
+        outln!(
+            "foils: lift slope {:.4} /rad (Helmbold), fin downwash d(eps)/d(alpha) = {:.4}",
+            b.foil_lift_slope,
+            b.foil_downwash
+        );
+    }
+    Ok(())
+}
+
+fn pitch_model_json(vehicle: &Path, o: &PitchOptions) -> Result<serde_json::Value> {
+    if !(o.frequency_hz > 0.0 && o.frequency_hz.is_finite()) {
+        bail!("--frequency-hz must be positive (T_p = 1/f), got {}", o.frequency_hz);
+    }
+    if !(o.st_star > 0.0 && o.st_star.is_finite()) {
+        bail!("--st-star must be positive, got {}", o.st_star);
+    }
+    let params = VehicleParams::load(vehicle)?;
+    let theta_m_deg = params.limits.theta_max.value.to_degrees();
+    if !(o.theta_star_deg.abs() < theta_m_deg) {
+        bail!(
+            "--theta-star-deg {} is outside the plausible range (-{theta_m_deg:.1}, {theta_m_deg:.1}) deg (limits.theta_max of {})",
+            diveplane::config::number(o.theta_star_deg),
+            vehicle.display()
+        );
+    }
+    let model = VehicleModel::new(&params);
+    let settings = FoilSettings {
+        frequency_hz: o.frequency_hz,
+        mode: o.mode,
+        phase: 0.0,
+        speed: params.reference.speed.value,
+        st_star: o.st_star,
+        st_max: f64::MAX,
+        a_max: f64::MAX,
+        tip_acceleration_max: f64::INFINITY,
+    };
+    let foils = FoilPair::new(FoilCoefficientModel::from_vehicle(&params, vehicle)?, settings)
+        .map_err(|e| anyhow::anyhow!("--{}: {}", e.field.replace('_', "-"), e.problem))?;
+    let pm = PitchModel::new(&model, &foils, o.theta_star_deg.to_radians());
+    Ok(serde_json::to_value(&pm)?)
+}
+
+fn analyze(vehicle: &Path, as_json: bool, pitch: Option<PitchOptions>) -> Result<()> {
+    let (r, breakdown) = load_analysis(vehicle)?;
+    let pitch_json = pitch.as_ref().map(|o| pitch_model_json(vehicle, o)).transpose()?;
+    if as_json {
+        let mut v = serde_json::to_value(&r)?;
+        v["derivatives"] = serde_json::to_value(breakdown)?;
+        if let Some(p) = pitch_json {
+            v["pitch_model"] = p;
+        }
+        outln!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    outln!("vehicle: {}", vehicle.display());
+    outln!("state order: (z, w, q, theta)");
+    outln!("A =");
+    for i in 0..4 {
+        outln!("  [{}]", (0..4).map(|j| format!("{:>12.6}", r.a[(i, j)])).collect::<Vec<_>>().join(" "));
+    }
+    outln!("b = [{}]  (per m of camber)", r.b.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(", "));
+    let fmt = |v: &[nalgebra::Complex<f64>]| {
+        v.iter().map(|c| format!("{:.5}{:+.5}i", c.re, c.im)).collect::<Vec<_>>().join(", ")
+    };
+    let poly = |v: &[f64]| v.iter().map(|c| format!("{c:.6e}")).collect::<Vec<_>>().join(", ");
+    outln!("poles of A: {}", fmt(&r.poles));
+    outln!("zeros of z/delta: {}", fmt(&r.zeros));
+    outln!("numerator of z/delta, ascending powers of s (s^0, s^1, ...): [{}]", poly(&r.numerator));
+    outln!("denominator d_p(s), ascending powers of s (s^0, s^1, ...): [{}]", poly(&r.denominator));
+    print_breakdown(&breakdown)?;
+    if let Some(e) = &r.design_error {
+        outln!("{}: {e}", if r.minimum_phase { "minimum phase" } else { "zeros" });
+        outln!("mu1, mu2 and C~ of Eq. (42)-(43) are not defined for this vehicle");
+        return print_pitch(pitch_json);
+    }
+    outln!("non-minimum phase: one right-half-plane zero mu1, as Eq. (41) needs");
+    outln!("mu1 = {:.5} rad/s (paper {})", r.mu1, report::PAPER_MU1);
+    outln!("mu2 = {:.5} rad/s (paper {})", r.mu2, report::PAPER_MU2);
+    outln!("k_p = {:.6} m/s^2 per m of camber", r.k_p);
+    // C~ in the order the paper prints it and the README uses: (w, q, theta, z).
+    let c = &r.c_tilde;
+    outln!("C~ (w, q, theta, z) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]", c[1], c[2], c[3], c[0]);
+    let p = report::PAPER_C_TILDE_WQTZ;
+    outln!(
+        "paper C~ / 1.009 (w, q, theta, z) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]",
+        p[0] / 1.009,
+        p[1] / 1.009,
+        p[2] / 1.009,
+        p[3] / 1.009
+    );
+    print_pitch(pitch_json)
+}
+
+fn print_pitch(pitch_json: Option<serde_json::Value>) -> Result<()> {
+    if let Some(p) = pitch_json {
+        outln!(
+            "discrete pitch model (Eq. 21-33), state (q, theta~); arma: 1 + a_f1 q^-1 + a_f2 q^-2, predictor v and beta in ascending powers of q^-1 (v_0, v_1, v_2):\n{}",
+            serde_json::to_string_pretty(&p)?
+        );
+    }
+    Ok(())
+}

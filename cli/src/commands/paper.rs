@@ -1,0 +1,360 @@
+//! `diveplane paper`: every paper scenario, the combined and physical-vehicle ones, the
+//! wave trade-off sweep and the law comparison, written with report.md into one folder.
+
+use super::run::run_into;
+use crate::outdir::OutputDir;
+use crate::{comparison, render, report};
+use anyhow::{bail, Context, Result};
+use diveplane::analysis::LinearAnalysis;
+use diveplane::output;
+use diveplane::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+/// Runs everything into `out` (default: results/paper of the repository) from the scenario
+/// folder `scenarios` and the optional sections (by default those the repository has).
+pub fn command(
+    out: Option<PathBuf>,
+    scenarios: Option<PathBuf>,
+    combined: Option<PathBuf>,
+    physical: Option<PathBuf>,
+    tradeoff: Option<PathBuf>,
+    comparison: Option<PathBuf>,
+    force: bool,
+) -> Result<()> {
+    let paths = paper_paths(out, scenarios)?;
+    let sections = PaperSections {
+        combined: optional_input(combined, &paths.root, "scenarios/combined")?,
+        physical: optional_input(physical, &paths.root, "scenarios/physical")?,
+        tradeoff: optional_input(tradeoff, &paths.root, "sweeps/wave_tradeoff.toml")?,
+        comparison: optional_input(comparison, &paths.root, "sweeps/comparison.toml")?,
+    };
+    write_paper(&paths.scenarios, &sections, &paths.out, force)
+}
+
+const REPORT_NOTES: &str = r#"## Notes
+
+- **Calibration.** One value is calibrated: `camber.camber_ref` in `vehicles/paper.toml`, the camber whose
+  nondimensional value is 1, chosen so that the nominal Fig. 3 run peaks at the paper's delta_m = 26.3 mm
+  (`diveplane calibrate scenarios/paper/fig3_nominal.toml`). Camber enters the loop only through Z_delta
+  delta, and Eq. (56) divides by b* which is proportional to Z_delta, so every camber history scales exactly
+  with camber_ref and nothing else in the runs depends on it. Everything else is from the Appendix or
+  inferred from the printed zeros and C~ (see the vehicle file).
+- **Pitch units.** The paper prints a maximum pitch of "0.03 deg" for Fig. 3, while the Fig. 3 pitch axis
+  runs to -0.03: the value is most likely radians. Both units are reported; the model is not distorted to
+  match 0.03 deg.
+- **+-25 %.** Z_w, Z_q, M_w, M_q, Z_delta and C_D of the plant are scaled; added mass, inertia and
+  hydrostatics are kept, so b changes by exactly 25 % as the paper says. The controller keeps the nominal model.
+- **Waves.** The Section C amplitudes are read as SI (N, N m, m/s), applied beside Z_delta delta in Eq. (1).
+"#;
+
+fn scenario_files(dir: &Path, order: &[&str]) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list scenarios", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort_by_key(|p| {
+        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+        (order.iter().position(|o| *o == stem).unwrap_or(order.len()), stem)
+    });
+    Ok(files)
+}
+
+/// Runs every scenario of `files` into `dir/<name>/` (`shown/<name>/` in messages); returns
+/// the report entries and the first scenario's linear analysis.
+fn run_all(
+    files: &[PathBuf],
+    dir: &Path,
+    shown: &Path,
+) -> Result<(Vec<report::ReportEntry>, Option<LinearAnalysis>, usize)> {
+    let mut entries = Vec::new();
+    let mut analysis = None;
+    let mut failures = 0;
+    for path in files {
+        let scenario = Scenario::load(path)?;
+        let name = scenario.file.name.clone();
+        eprintln!("running {name} ...");
+        let outcome = match run_into(&scenario, &[], &dir.join(&name), &shown.join(&name)) {
+            Ok(Ok(r)) => Ok(r.summary),
+            Ok(Err(stopped)) => Err(stopped),
+            Err(e) => Err(format!("{e:#}")),
+        };
+        if let Err(e) = &outcome {
+            eprintln!("error: {e}");
+            failures += 1;
+        }
+        analysis.get_or_insert_with(|| scenario.analysis.clone());
+        entries.push(report::ReportEntry {
+            name,
+            description: scenario.file.description.clone().unwrap_or_default(),
+            outcome,
+            paper: scenario.file.paper.clone(),
+        });
+    }
+    Ok((entries, analysis, failures))
+}
+
+/// The optional inputs of `paper`: given explicitly, they must exist; by default they are
+/// used when present.
+struct PaperSections {
+    combined: Option<PathBuf>,
+    physical: Option<PathBuf>,
+    tradeoff: Option<PathBuf>,
+    comparison: Option<PathBuf>,
+}
+
+fn optional_input(given: Option<PathBuf>, root: &Option<PathBuf>, default: &str) -> Result<Option<PathBuf>> {
+    match given {
+        Some(p) if !p.exists() => bail!("{}: not found", p.display()),
+        Some(p) => Ok(Some(p)),
+        None => {
+            let p = in_root(root, default);
+            if p.exists() {
+                Ok(Some(p))
+            } else {
+                eprintln!("note: {} not found; its section of the report is left out", p.display());
+                Ok(None)
+            }
+        }
+    }
+}
+
+/// `rel` in the repository `root` (`None`: the working directory).
+fn in_root(root: &Option<PathBuf>, rel: &str) -> PathBuf {
+    match root {
+        Some(r) => r.join(rel),
+        None => PathBuf::from(rel),
+    }
+}
+
+/// Where `paper` reads and writes.
+struct PaperPaths {
+    /// The repository the defaults come from (`None`: relative to the working directory,
+    /// which holds them, or nothing was found and every default path is relative).
+    root: Option<PathBuf>,
+    scenarios: PathBuf,
+    out: PathBuf,
+}
+
+/// The first of `start` and its parents that holds `scenarios/paper`.
+fn repository_above(start: &Path) -> Option<PathBuf> {
+    start.ancestors().find(|d| d.join("scenarios/paper").is_dir()).map(Path::to_path_buf)
+}
+
+/// Resolves `paper`'s default paths against the repository: the working directory when it
+/// holds `scenarios/paper`, else the first folder above it that does, else the first folder
+/// above the executable that does.
+fn paper_paths(out: Option<PathBuf>, scenarios: Option<PathBuf>) -> Result<PaperPaths> {
+    let cwd = std::env::current_dir().ok();
+    let exe = std::env::current_exe().ok().map(|e| e.canonicalize().unwrap_or(e));
+    let root = if Path::new("scenarios/paper").is_dir() {
+        None
+    } else {
+        let found = cwd
+            .as_deref()
+            .and_then(repository_above)
+            .or_else(|| exe.as_deref().and_then(Path::parent).and_then(repository_above));
+        if found.is_none() && scenarios.is_none() {
+            let show = |p: Option<&Path>| p.map_or("(unknown)".to_string(), |p| p.display().to_string());
+            bail!(
+                "cannot find the repository's scenarios/paper: looked in {} and every folder above it, and above the executable {}; pass --scenarios DIR (and --out DIR)",
+                show(cwd.as_deref()),
+                show(exe.as_deref())
+            );
+        }
+        found
+    };
+    let scenarios = scenarios.unwrap_or_else(|| in_root(&root, "scenarios/paper"));
+    let out = out.unwrap_or_else(|| in_root(&root, "results/paper"));
+    Ok(PaperPaths { root, scenarios, out })
+}
+
+/// `comparison.png`: the median of each law's depth RMS, pitch RMS and peak camber per
+/// condition, nominal plant, one series per law.
+fn draw_comparison(cells: &[comparison::Cell], out: &Path) -> Result<()> {
+    use diveplane::output::panels::{Panel, Series};
+    let mut conditions: Vec<&str> = Vec::new();
+    let mut laws: Vec<&str> = Vec::new();
+    for c in cells.iter().filter(|c| !c.tuned) {
+        if !conditions.contains(&c.condition.as_str()) {
+            conditions.push(&c.condition);
+        }
+        if !laws.contains(&c.law.as_str()) {
+            laws.push(&c.law);
+        }
+    }
+    let metric = |title: &str, y: &str, f: &dyn Fn(&diveplane::scenario::Summary) -> f64| Panel {
+        title: format!("{title} (median over seeds, nominal plant; x: {})", conditions.join(", ")),
+        x_label: "condition".into(),
+        y_label: y.into(),
+        series: laws
+            .iter()
+            .map(|law| Series {
+                label: law.to_string(),
+                points: cells
+                    .iter()
+                    .filter(|c| c.law == *law && c.plant == "nominal" && !c.tuned)
+                    .filter_map(|c| {
+                        let x = conditions.iter().position(|k| *k == c.condition)? as f64 + 1.0;
+                        comparison::spread(c, f).map(|(m, _, _)| (x, m))
+                    })
+                    .collect(),
+                markers: true,
+            })
+            .collect(),
+    };
+    let panels = vec![
+        metric("(a) depth RMS after t/2", "depth RMS [cm]", &|s| s.depth_rms_after_m * 100.0),
+        metric("(b) pitch RMS after t/2", "pitch RMS [deg]", &|s| s.pitch_rms_after_deg),
+        metric("(c) peak camber", "peak camber [mm]", &|s| s.max_camber_m * 1e3),
+        metric("(d) camber effort", "int delta^2 dt [mm^2 s]", &|s| s.camber_effort_m2_s * 1e6),
+    ];
+    render::write_figure(out, "comparison", "The paper's laws beside the baselines, physical vehicle", &panels)
+        .map_err(anyhow::Error::msg)
+}
+
+/// Runs the wave trade-off sweep into `out/wave_tradeoff` (replacing an earlier one), draws
+/// `wave_tradeoff.png`, and returns its points.
+fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> {
+    let dir = out.join("wave_tradeoff");
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).with_context(|| dir.display().to_string())?;
+    }
+    eprintln!("running the wave trade-off sweep {} ...", sweep.display());
+    let opts = diveplane_sweep::SweepOptions {
+        out: dir.clone(),
+        threads: None,
+        shard: diveplane_sweep::Shard { index: 0, count: 1 },
+        resume: false,
+        csv: true,
+        progress: None,
+        stop: None,
+        stop_after_batches: None,
+    };
+    diveplane_sweep::run(sweep, &opts)?;
+    let manifest: diveplane_sweep::Manifest = serde_json::from_slice(&std::fs::read(dir.join("sweep.json"))?)?;
+    let layout = diveplane_sweep::layout_of(&manifest);
+    let rows = diveplane_sweep::store::read_table(&dir.join("runs.parquet"), &layout)?;
+    let param = |name: &str| layout.params.iter().position(|p| p == name);
+    let metric = |name: &str| layout.metrics.iter().position(|p| p == name);
+    let (Some(k1), Some(k2)) = (param("controller.k1"), param("controller.k2")) else {
+        bail!("{}: the trade-off sweep must grid controller.k1 and controller.k2", sweep.display());
+    };
+    let (camber, pp, xi) =
+        (metric("max_camber_m"), metric("steady_depth_oscillation_pp_m"), metric("max_output_error_m"));
+    let points: Vec<report::TradeoffPoint> = rows
+        .iter()
+        .map(|r| {
+            let get = |m: Option<usize>| m.and_then(|i| r.metrics[i]);
+            report::TradeoffPoint {
+                k1: r.params[k1],
+                k2: r.params[k2],
+                camber_m: get(camber),
+                oscillation_m: get(pp),
+                output_error_m: get(xi),
+                limit_fraction: get(metric("camber_limit_fraction")),
+                status: format!("{:?}", r.status).to_lowercase(),
+            }
+        })
+        .collect();
+    let mut k2s: Vec<f64> = points.iter().map(|p| p.k2).collect();
+    k2s.sort_by(f64::total_cmp);
+    k2s.dedup();
+    let series = |f: &dyn Fn(&report::TradeoffPoint) -> Option<(f64, f64)>, markers: bool| {
+        k2s.iter()
+            .map(|&k2| diveplane::output::panels::Series {
+                label: format!("k2 = {k2}"),
+                points: points.iter().filter(|p| p.k2 == k2).filter_map(f).collect(),
+                markers,
+            })
+            .collect::<Vec<_>>()
+    };
+    let panels = vec![
+        diveplane::output::panels::Panel {
+            title: "(a) Peak camber against steady depth oscillation (each point one k1)".into(),
+            x_label: "steady depth oscillation, last 10 s [mm p-p]".into(),
+            y_label: "peak camber [mm]".into(),
+            series: series(&|p| Some((p.oscillation_m? * 1e3, p.camber_m? * 1e3)), true),
+        },
+        diveplane::output::panels::Panel {
+            title: "(b) Steady depth oscillation against k1".into(),
+            x_label: "k1 [1/s]".into(),
+            y_label: "oscillation [mm p-p]".into(),
+            series: series(&|p| Some((p.k1, p.oscillation_m? * 1e3)), false),
+        },
+    ];
+    render::write_figure(
+        out,
+        "wave_tradeoff",
+        "Wave rejection against camber: Eq. (56) on the paper vehicle, Section C wave",
+        &panels,
+    )
+    .map_err(anyhow::Error::msg)?;
+    Ok(points)
+}
+
+fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) -> Result<()> {
+    let files =
+        scenario_files(dir, &["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"])?;
+    if files.is_empty() {
+        bail!("{}: no scenario files", dir.display());
+    }
+    let out_dir = OutputDir::prepare(shown, force)?;
+    let out = out_dir.path();
+    let (entries, analysis, mut failures) = run_all(&files, out, shown)?;
+    let combined_order =
+        ["waves_depth_change", "waves_plus25", "waves_minus25", "pitch_setpoint", "waves_foils_passive"];
+    let mut combined = Vec::new();
+    if let Some(d) = &sections.combined {
+        let (c, _, f) = run_all(&scenario_files(d, &combined_order)?, out, shown)?;
+        failures += f;
+        combined = c;
+    }
+    let mut physical = Vec::new();
+    if let Some(d) = &sections.physical {
+        let order: Vec<&str> = ["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"]
+            .into_iter()
+            .chain(combined_order)
+            .collect();
+        let (p, _, f) = run_all(&scenario_files(d, &order)?, out, shown)?;
+        failures += f;
+        physical = p;
+    }
+    let tradeoff = sections.tradeoff.as_deref().map(|s| run_tradeoff(s, out)).transpose()?;
+    let mut comparison = Vec::new();
+    if let Some(d) = &sections.comparison {
+        eprintln!("running the law comparison {} ...", d.display());
+        comparison = comparison::run(d, 2)?;
+        draw_comparison(&comparison, out)?;
+    }
+    let analysis = analysis.ok_or_else(|| anyhow::anyhow!("{}: no scenario ran", dir.display()))?;
+    let mut text = report::render(&analysis, &entries, &combined, "");
+    let mut reference = entries;
+    reference.extend(combined);
+    report::render_wave_readings(&mut text);
+    let physical_model = sections
+        .physical
+        .as_deref()
+        .and_then(|d| scenario_files(d, &["fig3_nominal"]).ok())
+        .and_then(|files| files.into_iter().next())
+        .and_then(|f| Scenario::load(&f).ok())
+        .map(|s| s.closed_loop.plant().clone());
+    report::render_physical(&mut text, &physical, &reference, physical_model.as_ref());
+    if let Some(points) = &tradeoff {
+        report::render_tradeoff(&mut text, points);
+    }
+    report::render_comparison(&mut text, &comparison);
+    if let Some(d) = &sections.comparison {
+        report::tuned::render_tuned(&mut text, &comparison, &comparison::tuned_headers(d)?);
+    }
+    text.push_str(REPORT_NOTES);
+    let report_path = out.join("report.md");
+    output::write_atomic(&report_path, text.as_bytes()).with_context(|| report_path.display().to_string())?;
+    out_dir.commit()?;
+    let report_path = shown.join("report.md");
+    outln!("{}", report_path.display());
+    if failures > 0 {
+        bail!("{failures} scenario(s) failed; see {}", report_path.display());
+    }
+    Ok(())
+}

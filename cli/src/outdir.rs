@@ -1,0 +1,206 @@
+//! The output folder of every command that writes one: a lock against a second writer,
+//! refusal of a non-empty folder without `--force`, and with it an atomic replacement.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+
+/// An output folder that never mixes two runs. An absent or empty `--out` is written in
+/// place; a non-empty one is refused unless `--force`, and then the new output goes into a
+/// fresh sibling folder that replaces the old one on [`OutputDir::commit`] (the old folder is
+/// renamed aside, the new one renamed in, the old one deleted). Dropped without a commit,
+/// the fresh folder is deleted and the old one is left as it was.
+pub struct OutputDir {
+    /// Held while the output is written: a second writer of the same `--out` is refused.
+    lock: FolderLock,
+    /// The folder the user named.
+    target: PathBuf,
+    /// Where the output is written: `target`, or the fresh sibling.
+    work: PathBuf,
+    /// `work` is a fresh sibling that replaces `target` on commit.
+    replaces: bool,
+    /// Committed (or nothing to clean up).
+    done: bool,
+}
+
+impl OutputDir {
+    /// Writes straight into `target` (for `sweep --resume`, which continues the folder's own output).
+    pub fn in_place(target: &Path) -> Result<Self> {
+        let lock = FolderLock::acquire(target)?;
+        Ok(Self { lock, target: target.to_path_buf(), work: target.to_path_buf(), replaces: false, done: true })
+    }
+
+    /// Refuses a non-empty `target` unless `force`; with it, the output goes into a fresh
+    /// sibling that replaces `target` on [`OutputDir::commit`].
+    pub fn prepare(target: &Path, force: bool) -> Result<Self> {
+        match std::fs::metadata(target) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Self::in_place(target),
+            Err(e) => bail!("{}: {e}", target.display()),
+            Ok(meta) if !meta.is_dir() => {
+                bail!("{}: exists and is not a folder; choose another --out", target.display())
+            }
+            Ok(_) => {}
+        }
+        let lock = FolderLock::acquire(target)?;
+        let mut names: Vec<String> = std::fs::read_dir(target)
+            .with_context(|| target.display().to_string())?
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .filter(|n| n != LOCK_INFO)
+            .collect();
+        if names.is_empty() {
+            return Ok(Self {
+                lock,
+                target: target.to_path_buf(),
+                work: target.to_path_buf(),
+                replaces: false,
+                done: true,
+            });
+        }
+        if !force {
+            names.sort();
+            bail!(
+                "{}: already holds output ({} entries, e.g. `{}`); pass --force to replace it, or choose another --out (nothing was overwritten)",
+                target.display(),
+                names.len(),
+                names[0]
+            );
+        }
+        let (parent, name) = Self::split(target)?;
+        let work = parent.join(format!(".{name}.new-{}", std::process::id()));
+        if work.exists() {
+            std::fs::remove_dir_all(&work).with_context(|| work.display().to_string())?;
+        }
+        std::fs::create_dir(&work)
+            .with_context(|| format!("{}: cannot create the new output folder", work.display()))?;
+        Ok(Self { lock, target: target.to_path_buf(), work, replaces: true, done: false })
+    }
+
+    /// The parent folder and the name of `target`.
+    fn split(target: &Path) -> Result<(PathBuf, String)> {
+        let full = if target.file_name().is_some() {
+            target.to_path_buf()
+        } else {
+            target.canonicalize().with_context(|| target.display().to_string())?
+        };
+        let name = full.file_name().map(|n| n.to_string_lossy().into_owned());
+        let parent = full.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
+        match (parent, name) {
+            (Some(parent), Some(name)) => Ok((parent.to_path_buf(), name)),
+            _ => bail!("{}: cannot be replaced (no parent folder); choose another --out", target.display()),
+        }
+    }
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        &self.work
+    }
+
+    /// Removes the `.NAME.new-PID` and `.NAME.old-PID` folders that a killed `--force` run
+    /// left beside `target`; called while `target` is locked, so no other writer has one.
+    fn remove_stale_siblings(&self) {
+        let Ok((parent, name)) = Self::split(&self.target) else { return };
+        let Ok(entries) = std::fs::read_dir(&parent) else { return };
+        let (new, old) = (format!(".{name}.new-"), format!(".{name}.old-"));
+        for entry in entries.flatten() {
+            let n = entry.file_name().to_string_lossy().into_owned();
+            let pid = n.strip_prefix(&new).or_else(|| n.strip_prefix(&old));
+            if pid.is_some_and(|p| p.parse::<u32>().is_ok()) && entry.path() != self.work && entry.path().is_dir() {
+                let _ = std::fs::remove_dir_all(entry.path());
+            }
+        }
+    }
+
+    /// Puts the new output in place of the old.
+    pub fn commit(mut self) -> Result<()> {
+        self.done = true;
+        if !self.replaces {
+            self.remove_stale_siblings();
+            return Ok(());
+        }
+        // While `target` is still locked: after the swap the lock is on the old folder's
+        // inode, and a second writer could already have a `.NAME.new-PID` of its own.
+        self.remove_stale_siblings();
+        let (parent, name) = Self::split(&self.target)?;
+        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+        if old.exists() {
+            std::fs::remove_dir_all(&old).with_context(|| old.display().to_string())?;
+        }
+        std::fs::rename(&self.target, &old)
+            .with_context(|| format!("{}: cannot move the old output aside", self.target.display()))?;
+        if let Err(e) = std::fs::rename(&self.work, &self.target) {
+            let _ = std::fs::rename(&old, &self.target);
+            let _ = std::fs::remove_dir_all(&self.work);
+            bail!("{}: cannot move the new output in place: {e} (the old output was kept)", self.target.display());
+        }
+        if let Err(e) = std::fs::remove_dir_all(&old) {
+            eprintln!("warning: {}: the replaced output could not be deleted: {e}", old.display());
+        }
+        self.lock.moved();
+        Ok(())
+    }
+}
+
+/// The file in a locked output folder that names the holder (removed on release).
+const LOCK_INFO: &str = ".diveplane.lock";
+
+/// An advisory lock (flock) on an output folder, held by the folder's own handle, so the
+/// kernel releases it when the holder exits or is killed: nothing stale to detect. The
+/// holder's PID and command line are written to [`LOCK_INFO`] for the refusal message.
+struct FolderLock {
+    dir: PathBuf,
+    /// The locked handle; dropping it releases the lock.
+    _handle: std::fs::File,
+    /// We created the folder (it is removed again if nothing was written into it).
+    created: bool,
+}
+
+impl FolderLock {
+    fn acquire(dir: &Path) -> Result<Self> {
+        let created = !dir.exists();
+        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))?;
+        let handle = std::fs::File::open(dir).with_context(|| dir.display().to_string())?;
+        let info = dir.join(LOCK_INFO);
+        if let Err(e) = handle.try_lock() {
+            if let std::fs::TryLockError::WouldBlock = e {
+                let holder = std::fs::read_to_string(&info).unwrap_or_default();
+                let holder = holder.trim();
+                bail!(
+                    "{}: another diveplane is writing this folder ({}); wait for it to finish or choose another --out",
+                    dir.display(),
+                    if holder.is_empty() { "holder unknown" } else { holder }
+                );
+            }
+            bail!("{}: cannot lock the output folder: {e:?}", dir.display());
+        }
+        let command: Vec<String> = std::env::args().collect();
+        let text = format!("pid {}: {}\n", std::process::id(), command.join(" "));
+        std::fs::write(&info, text).with_context(|| format!("{}: cannot write the lock file", info.display()))?;
+        Ok(Self { dir: dir.to_path_buf(), _handle: handle, created })
+    }
+
+    /// The locked folder was replaced by the new output (and deleted with its lock file).
+    fn moved(&mut self) {
+        self.created = false;
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let info = self.dir.join(LOCK_INFO);
+        // Only our own record: after a `--force` swap the folder at `dir` is the new one.
+        if std::fs::read_to_string(&info).is_ok_and(|t| t.starts_with(&format!("pid {}:", std::process::id()))) {
+            let _ = std::fs::remove_file(&info);
+        }
+        if self.created {
+            // Fails (and keeps it) unless it is empty: a refused input leaves no folder.
+            let _ = std::fs::remove_dir(&self.dir);
+        }
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if self.replaces && !self.done {
+            let _ = std::fs::remove_dir_all(&self.work);
+        }
+    }
+}

@@ -204,3 +204,137 @@ impl Drop for OutputDir {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names in `dir`, sorted.
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> =
+            std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        names
+    }
+
+    /// A folder `out` in a fresh temporary folder, holding `old.txt`.
+    fn non_empty() -> (tempfile::TempDir, PathBuf) {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        std::fs::create_dir(&out).unwrap();
+        std::fs::write(out.join("old.txt"), "old").unwrap();
+        (tmp, out)
+    }
+
+    #[test]
+    fn an_absent_folder_is_created_and_written_in_place() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("new");
+        let dir = OutputDir::prepare(&out, false).unwrap();
+        assert_eq!(dir.path(), out);
+        std::fs::write(dir.path().join("a.txt"), "a").unwrap();
+        dir.commit().unwrap();
+        assert_eq!(names(&out), ["a.txt"]);
+    }
+
+    #[test]
+    fn an_absent_folder_left_empty_is_removed_again() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("new");
+        drop(OutputDir::prepare(&out, false).unwrap());
+        assert!(!out.exists(), "a refused input leaves no folder");
+    }
+
+    #[test]
+    fn an_empty_folder_is_written_in_place_without_force() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = OutputDir::prepare(tmp.path(), false).unwrap();
+        assert_eq!(dir.path(), tmp.path());
+        dir.commit().unwrap();
+    }
+
+    #[test]
+    fn a_second_writer_is_refused_while_the_lock_is_held() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        let first = OutputDir::prepare(&out, false).unwrap();
+        let holder = std::fs::read_to_string(out.join(LOCK_INFO)).unwrap();
+        assert!(holder.starts_with(&format!("pid {}:", std::process::id())), "{holder}");
+        for second in [OutputDir::prepare(&out, true), OutputDir::in_place(&out)] {
+            let err = format!("{:#}", second.err().expect("refused"));
+            assert!(err.contains("another diveplane is writing this folder"), "{err}");
+            assert!(err.contains(holder.trim()), "the refusal names the holder: {err}");
+        }
+        first.commit().unwrap();
+        // Released with its record: the folder is free again.
+        assert!(!out.join(LOCK_INFO).exists());
+        OutputDir::prepare(&out, false).unwrap().commit().unwrap();
+    }
+
+    #[test]
+    fn a_non_empty_folder_without_force_is_refused_and_kept() {
+        let (_tmp, out) = non_empty();
+        let err = format!("{:#}", OutputDir::prepare(&out, false).err().expect("refused"));
+        assert!(err.contains("pass --force") && err.contains("nothing was overwritten"), "{err}");
+        assert!(err.contains("`old.txt`"), "{err}");
+        assert_eq!(names(&out), ["old.txt"]);
+    }
+
+    #[test]
+    fn a_file_is_refused_as_an_output_folder() {
+        let tmp = tempfile::tempdir().unwrap();
+        let file = tmp.path().join("file");
+        std::fs::write(&file, "x").unwrap();
+        let err = format!("{:#}", OutputDir::prepare(&file, true).err().expect("refused"));
+        assert!(err.contains("is not a folder"), "{err}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    }
+
+    #[test]
+    fn force_writes_a_fresh_sibling_that_replaces_the_folder_on_commit() {
+        let (tmp, out) = non_empty();
+        let dir = OutputDir::prepare(&out, true).unwrap();
+        assert_ne!(dir.path(), out, "the new output goes beside the old one");
+        std::fs::write(dir.path().join("new.txt"), "new").unwrap();
+        // Until the commit the old output is untouched.
+        assert_eq!(names(&out), [LOCK_INFO, "old.txt"]);
+        dir.commit().unwrap();
+        assert_eq!(names(&out), ["new.txt"]);
+        assert_eq!(names(tmp.path()), ["out"], "no sibling is left behind");
+    }
+
+    #[test]
+    fn force_keeps_the_old_folder_when_the_new_write_fails() {
+        let (tmp, out) = non_empty();
+        let dir = OutputDir::prepare(&out, true).unwrap();
+        std::fs::write(dir.path().join("half.txt"), "half").unwrap();
+        // A failed write returns before the commit: the OutputDir is dropped.
+        drop(dir);
+        assert_eq!(names(&out), ["old.txt"]);
+        assert_eq!(std::fs::read_to_string(out.join("old.txt")).unwrap(), "old");
+        assert_eq!(names(tmp.path()), ["out"], "the fresh folder is deleted");
+    }
+
+    #[test]
+    fn a_commit_removes_the_siblings_a_killed_force_run_left() {
+        let (tmp, out) = non_empty();
+        for stale in [".out.new-1", ".out.old-2"] {
+            std::fs::create_dir(tmp.path().join(stale)).unwrap();
+        }
+        // Not ours: a name that only looks similar is kept.
+        std::fs::create_dir(tmp.path().join(".out.new-x")).unwrap();
+        let dir = OutputDir::prepare(&out, true).unwrap();
+        dir.commit().unwrap();
+        assert_eq!(names(tmp.path()), [".out.new-x", "out"]);
+    }
+
+    #[test]
+    fn resume_writes_in_place_into_a_non_empty_folder() {
+        let (_tmp, out) = non_empty();
+        let dir = OutputDir::in_place(&out).unwrap();
+        assert_eq!(dir.path(), out);
+        std::fs::write(dir.path().join("more.txt"), "more").unwrap();
+        dir.commit().unwrap();
+        assert_eq!(names(&out), ["more.txt", "old.txt"]);
+    }
+}

@@ -3,18 +3,13 @@
 
 mod common;
 
+use common::{cli, stderr};
 use std::path::Path;
-use std::process::Command;
-
-/// Runs the CLI and returns (exit success, stderr).
-fn cli(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
 
 /// Asserts a one-line error mentioning every needle, and no panic.
 fn assert_clean_error(args: &[&str], needles: &[&str]) {
-    let (ok, err) = cli(args);
+    let out = cli(args);
+    let (ok, err) = (out.status.success(), stderr(&out));
     assert!(!ok, "expected failure for {args:?}");
     assert!(!err.contains("panicked"), "panic: {err}");
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
@@ -39,14 +34,14 @@ fn missing_file() {
 
 #[test]
 fn malformed_toml() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = bad_vehicle(dir.path(), "[reference]", "[reference");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml:"]);
 }
 
 #[test]
 fn unknown_field_in_vehicle_and_scenario() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = bad_vehicle(
         dir.path(),
         "[hydrodynamics]\n",
@@ -60,7 +55,7 @@ fn unknown_field_in_vehicle_and_scenario() {
 
 #[test]
 fn missing_required_field() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = bad_vehicle(dir.path(), "z_w = { value = -0.569e-2, unit = \"-\", source = \"appendix\" }\n", "");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "z_w"]);
     let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("k2 = 0.0101\n", "")]);
@@ -69,7 +64,7 @@ fn missing_required_field() {
 
 #[test]
 fn non_positive_length_or_speed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = bad_vehicle(dir.path(), "length = { value = 1.282", "length = { value = 0.0");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "reference.length", "positive"]);
     let v = bad_vehicle(dir.path(), "speed = { value = 3.6", "speed = { value = -3.6");
@@ -78,14 +73,14 @@ fn non_positive_length_or_speed() {
 
 #[test]
 fn nan_coefficient() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = nan");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "hydrodynamics.m_w", "not finite"]);
 }
 
 #[test]
 fn wrong_unit() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v =
         bad_vehicle(dir.path(), "z_gb = { value = 0.005788, unit = \"m\"", "z_gb = { value = 0.5788, unit = \"cm\"");
     assert_clean_error(&["analyze", v.to_str().unwrap()], &["vehicle.toml", "mass.z_gb", "unit"]);
@@ -93,7 +88,7 @@ fn wrong_unit() {
 
 #[test]
 fn non_hurwitz_lambda() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     // lambda_2 lambda_1 = 17 * 1 < lambda_0 = 20.
     let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("lambda_1 = 64.0", "lambda_1 = 1.0")]);
     assert_clean_error(&run_args(&s, &dir.path().join("out")), &["scenario.toml", "controller.lambda", "Hurwitz"]);
@@ -101,7 +96,7 @@ fn non_hurwitz_lambda() {
 
 #[test]
 fn non_positive_epsilon() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     for eps in ["0.0", "-0.01"] {
         let line = format!("epsilon = {eps} }}");
         let s = common::fig3_with(dir.path(), &common::paper_vehicle(), &[("epsilon = 0.01 }", line.as_str())]);
@@ -111,7 +106,7 @@ fn non_positive_epsilon() {
 
 #[test]
 fn unknown_plant_coefficient() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let s = common::fig3_with(
         dir.path(),
         &common::paper_vehicle(),
@@ -122,10 +117,10 @@ fn unknown_plant_coefficient() {
 
 #[test]
 fn vehicle_without_unstable_zero_or_not_controllable() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     // A minimum-phase vehicle is analysed (and said to be so); the dorsal-only law refuses it.
     let v = bad_vehicle(dir.path(), "m_w = { value = 0.314e-2", "m_w = { value = -0.314e-2");
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(["analyze", v.to_str().unwrap()]).output().unwrap();
+    let out = common::command().args(["analyze", v.to_str().unwrap()]).output().unwrap();
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("minimum phase: z/delta has no right-half-plane zero"));
     let s = common::fig3_with(dir.path(), &v, &[]);
@@ -138,7 +133,7 @@ fn vehicle_without_unstable_zero_or_not_controllable() {
 /// Settings meant for another integrator or switching kind are refused, naming the field.
 #[test]
 fn settings_that_do_not_apply_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let cases: [(&[(&str, &str)], &str); 4] = [
         (&[("step_s = 0.001", "step_s = 0.001\nrtol = 1e-6")], "rtol"),
         (&[("step_s = 0.001", "step_s = 0.001\nmax_step_s = 0.01")], "max_step_s"),

@@ -5,16 +5,9 @@
 
 mod common;
 
+use common::{cli, s, stderr};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn cli(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use std::process::Output;
 
 fn ok(args: &[&str]) -> Output {
     let out = cli(args);
@@ -33,10 +26,6 @@ fn fails(args: &[&str], needles: &[&str]) -> String {
         assert!(err.contains(n), "{n:?} missing from {err:?}");
     }
     err
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 fn names(dir: &Path) -> Vec<String> {
@@ -61,7 +50,7 @@ fn diverging_scenario(dir: &Path) -> std::path::PathBuf {
 
 #[test]
 fn force_replaces_a_combined_run_with_a_dorsal_only_one() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let combined = common::root().join("scenarios/combined/waves_depth_change.toml");
     ok(&["run", s(&combined), "--out", s(&out)]);
@@ -83,7 +72,7 @@ fn force_replaces_a_combined_run_with_a_dorsal_only_one() {
 
 #[test]
 fn a_diverged_run_draws_its_figure_and_a_good_forced_run_replaces_it() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let bad = diverging_scenario(dir.path());
     let err = fails(&["run", s(&bad), "--out", s(&out)], &["timeseries.partial.csv"]);
@@ -106,7 +95,7 @@ fn a_diverged_run_draws_its_figure_and_a_good_forced_run_replaces_it() {
 
 #[test]
 fn a_failed_forced_run_keeps_the_old_folder() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let good = common::paper_scenario("fig3_nominal");
     ok(&["run", s(&good), "--out", s(&out)]);
@@ -119,7 +108,7 @@ fn a_failed_forced_run_keeps_the_old_folder() {
 
 #[test]
 fn set_changes_the_run_and_is_recorded() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let fig3 = common::paper_scenario("fig3_nominal");
     let (plain, set) = (dir.path().join("plain"), dir.path().join("set"));
     let plain_stdout = ok(&["run", s(&fig3), "--out", s(&plain)]).stdout;
@@ -167,7 +156,7 @@ fn set_on_time_and_calibrate() {
 
 #[test]
 fn unknown_set_keys_are_one_line_errors_naming_the_key() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let fig3 = common::paper_scenario("fig3_nominal");
     let out = dir.path().join("o");
     for key in ["controller.k9", "nonsense", "command.lambda_c.x"] {
@@ -182,7 +171,7 @@ fn unknown_set_keys_are_one_line_errors_naming_the_key() {
 
 #[test]
 fn a_vehicle_file_given_as_a_scenario_says_so() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let v = common::paper_vehicle();
     for args in [
         vec!["run", s(&v), "--out", s(&dir.path().join("o"))],
@@ -215,7 +204,7 @@ fn analyze_flags() {
 
 #[test]
 fn time_writes_its_timeseries_under_either_flag() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let fig3 = common::paper_scenario("fig3_nominal");
     for flag in ["--timeseries", "--csv"] {
         let p = dir.path().join(format!("{}.csv", &flag[2..]));
@@ -239,20 +228,16 @@ fn every_subcommand_is_listed_and_has_an_example() {
 
 #[test]
 fn paper_runs_from_another_working_directory() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("paper");
-    let run = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(["paper", "--out", s(&out)])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
+    let run = common::command().args(["paper", "--out", s(&out)]).current_dir(dir.path()).output().unwrap();
     assert!(run.status.success(), "{}", stderr(&run));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## fig3_nominal"));
     assert!(report.contains("## The physically sized vehicle"), "the default sections were found too");
     assert!(out.join("wave_tradeoff.png").exists());
     // A second run into the same folder is refused without --force.
-    let again = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+    let again = common::command()
         .args(["paper", "--out", s(&out), "--scenarios", s(&common::root().join("scenarios/paper"))])
         .output()
         .unwrap();
@@ -273,7 +258,7 @@ fn tiny_sweep(dir: &Path, name: &str, samples: u32) -> std::path::PathBuf {
 
 #[test]
 fn sweep_and_merge_refuse_a_used_folder_and_force_replaces_it() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("sw");
     let (four, two) = (tiny_sweep(dir.path(), "four.toml", 4), tiny_sweep(dir.path(), "two.toml", 2));
     ok(&["sweep", s(&four), "--out", s(&out), "--threads", "2", "--csv"]);

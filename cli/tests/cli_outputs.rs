@@ -3,11 +3,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn cli(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap()
-}
+use common::cli;
 
 #[test]
 fn analyze_json_has_the_documented_keys() {
@@ -30,7 +26,7 @@ fn analyze_json_has_the_documented_keys() {
 
 #[test]
 fn run_writes_timeseries_summary_and_fig3_panels() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out_dir = dir.path().join("fig3");
     let out =
         cli(&["run", common::paper_scenario("fig3_nominal").to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
@@ -69,7 +65,7 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
 
 #[test]
 fn paper_runs_all_six_scenarios_and_reports_them() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = cli(&[
         "paper",
         "--out",
@@ -89,7 +85,7 @@ fn paper_runs_all_six_scenarios_and_reports_them() {
 
 #[test]
 fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     // A camber limit of 8 % of the free peak with the reference governor off: the unstable
     // pitch mode escapes while the camber is pinned at its limit, and theta runs to theta_m.
     let s = common::fig3_with(
@@ -130,7 +126,7 @@ fn analyze_pitch_model_prints_the_discrete_model() {
 
 #[test]
 fn paper_reports_the_physical_vehicle_and_the_wave_tradeoff() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let root = common::root();
     let arg = |p: &str| root.join(p).to_str().unwrap().to_string();
     let (scenarios, combined, physical, tradeoff) = (

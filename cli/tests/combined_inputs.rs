@@ -9,7 +9,6 @@ use diveplane::scenario::Scenario;
 use diveplane::vehicle::{VehicleModel, VehicleParams};
 use nalgebra::Vector2;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn scenario_with(dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
     let src = common::root().join("scenarios/combined/waves_depth_change.toml");
@@ -20,7 +19,7 @@ fn scenario_with(dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
 }
 
 fn assert_error(path: &Path, needles: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+    let out = common::command()
         .args(["run", path.to_str().unwrap(), "--out", path.with_extension("out").to_str().unwrap()])
         .output()
         .unwrap();
@@ -35,7 +34,7 @@ fn assert_error(path: &Path, needles: &[&str]) {
 
 #[test]
 fn bad_foil_and_estimator_settings_name_their_field() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let cases: [(&str, &str, &str); 7] = [
         ("st_max = 0.5", "st_max = 0.0", "foils.st_max"),
         ("frequency_hz = 10.0", "frequency_hz = 0.0", "foils.frequency_hz"),
@@ -65,7 +64,7 @@ const HEADER: &str = "st,f10_n,f11_n,m10_nm,m11_nm,f20_n,f21_n,m20_nm,m21_nm\n";
 
 #[test]
 fn a_foil_table_must_be_monotonic_with_two_rows() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     for (body, needle) in [
         ("0.0,0,0,0,0,0,0,0,0\n0.3,1,1,1,1,1,1,1,1\n0.2,2,2,2,2,2,2,2,2\n", "not monotonic"),
         ("0.0,0,0,0,0,0,0,0,0\n", "at least two rows"),
@@ -85,7 +84,7 @@ fn a_foil_table_must_be_monotonic_with_two_rows() {
 
 #[test]
 fn a_table_sampled_from_the_default_model_reproduces_it() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let params = VehicleParams::load(&common::paper_vehicle()).unwrap();
     let default = FoilCoefficientModel::from_vehicle(&params, &common::paper_vehicle()).unwrap();
     let mut csv = HEADER.to_string();
@@ -145,7 +144,7 @@ fn arma_predictor_reproduces_the_state_space_recursion() {
 
 #[test]
 fn combined_scenarios_need_foils() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let p = scenario_with(dir.path(), &[("[foils]\nfrequency_hz = 10.0", "[unused]\nfrequency_hz = 10.0")]);
     assert!(Scenario::load(&p).is_err());
 }

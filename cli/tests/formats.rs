@@ -340,7 +340,7 @@ fn values_from_other_modules_are_listed_too() {
 #[test]
 fn documented_defaults_are_the_schemas() {
     // The defaults a newcomer relies on most, read back from a minimal scenario.
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let minimal = dir.path().join("minimal.toml");
     let vehicle = common::paper_vehicle();
     std::fs::write(

@@ -2,11 +2,11 @@
 
 mod common;
 
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 
 #[test]
 fn a_reader_that_stops_early_is_not_a_panic() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+    let mut child = common::command()
         .args(["analyze", common::paper_vehicle().to_str().unwrap()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -24,18 +24,15 @@ fn a_reader_that_stops_early_is_not_a_panic() {
 #[test]
 fn a_full_stdout_is_a_clean_error() {
     let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else { return };
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(["analyze", common::paper_vehicle().to_str().unwrap()])
-        .stdout(full)
-        .output()
-        .unwrap();
+    let out =
+        common::command().args(["analyze", common::paper_vehicle().to_str().unwrap()]).stdout(full).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(!err.contains("panicked") && err.trim_end().lines().count() == 1, "{err}");
 }
 
 fn clean_error(args: &[&str], needles: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap();
+    let out = common::cli(args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{args:?} succeeded");
     assert!(!err.contains("panicked") && err.trim_end().lines().count() == 1, "{err}");
@@ -47,7 +44,7 @@ fn clean_error(args: &[&str], needles: &[&str]) {
 /// Inputs whose work or memory the campaign found unbounded are refused before any work.
 #[test]
 fn unbounded_work_is_refused_up_front() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let fig3 = common::paper_scenario("fig3_nominal");
     let combined = common::root().join("scenarios/combined/waves_depth_change.toml");
     let out = dir.path().join("out");
@@ -76,7 +73,7 @@ fn unbounded_work_is_refused_up_front() {
 /// A sea, a baseline law or weights out of range are one-line errors naming the field.
 #[test]
 fn bad_seas_and_baseline_settings_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let law = |name: &str| common::root().join(format!("scenarios/comparison/{name}.toml"));
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();

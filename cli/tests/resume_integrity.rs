@@ -6,17 +6,9 @@
 
 mod common;
 
+use common::{cli, s};
 use diveplane_sweep::store::read_table;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn cli(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// A 12-run sweep (6 plants, calm and waves) in batches of 2.
 fn small_sweep(dir: &Path, seed: u64) -> PathBuf {
@@ -59,7 +51,7 @@ fn ids(dir: &Path) -> Vec<u64> {
 
 #[test]
 fn resume_runs_again_a_swapped_truncated_or_copied_part() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path(), 19990301);
     let (s0, s1, whole) = (dir.path().join("s0"), dir.path().join("s1"), dir.path().join("whole"));
     ok(&["sweep", s(&sweep), "--out", s(&whole)]);
@@ -102,7 +94,7 @@ fn resume_runs_again_a_swapped_truncated_or_copied_part() {
 
 #[test]
 fn merge_refuses_a_part_of_another_shard_or_sweep_and_an_absurd_total() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path(), 19990301);
     let other = small_sweep(dir.path(), 42);
     let (s0, s1, x1) = (dir.path().join("s0"), dir.path().join("s1"), dir.path().join("x1"));
@@ -140,7 +132,7 @@ fn merge_refuses_a_part_of_another_shard_or_sweep_and_an_absurd_total() {
 
 #[test]
 fn a_second_writer_of_the_same_folder_is_refused_naming_the_holder() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     std::fs::create_dir(&out).unwrap();
     // Hold the folder as a writer does: an flock on the folder, with the holder's record.
@@ -165,12 +157,12 @@ fn a_second_writer_of_the_same_folder_is_refused_naming_the_holder() {
 
 #[test]
 fn two_sweeps_started_together_on_one_folder_never_mix() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let a = small_sweep(dir.path(), 19990301);
     let b = small_sweep(dir.path(), 42);
     let spawn = |sweep: &Path| {
-        Command::new(env!("CARGO_BIN_EXE_diveplane"))
+        common::command()
             .args(["sweep", s(sweep), "--out", s(&out), "--threads", "1"])
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -198,7 +190,7 @@ fn two_sweeps_started_together_on_one_folder_never_mix() {
 
 #[test]
 fn a_successful_force_run_removes_what_killed_runs_left_beside_and_inside() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let fig3 = common::paper_scenario("fig3_nominal");
     ok(&["run", s(&fig3), "--out", s(&out)]);
@@ -220,7 +212,7 @@ fn a_successful_force_run_removes_what_killed_runs_left_beside_and_inside() {
 /// Parquet reader panic ("not implemented" in its thrift decoder) during `--resume`.
 #[test]
 fn a_part_with_flipped_bytes_is_run_again_not_a_panic() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let d = dir.path();
     std::fs::copy(common::paper_vehicle(), d.join("vehicle.toml")).unwrap();
     let base = std::fs::read_to_string(common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
@@ -260,7 +252,7 @@ fn a_part_with_flipped_bytes_is_run_again_not_a_panic() {
 /// good merge must equal the single-process sweep byte for byte.
 #[test]
 fn a_streamed_merge_equals_the_whole_sweep_and_refuses_damage_found_mid_stream() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path(), 5);
     let d = |name: &str| dir.path().join(name);
     ok(&["sweep", s(&sweep), "--out", s(&d("whole"))]);

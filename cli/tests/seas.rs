@@ -5,11 +5,6 @@
 mod common;
 
 use diveplane::scenario::Scenario;
-use std::process::Command;
-
-fn cli() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_diveplane"))
-}
 
 #[test]
 fn the_sea_scenarios_run_within_the_limits_and_repeat_bit_for_bit() {
@@ -36,8 +31,8 @@ fn the_sea_scenarios_run_within_the_limits_and_repeat_bit_for_bit() {
         let c = Scenario::from_file(&path, v.try_into().unwrap()).unwrap().run().unwrap();
         assert!(c.samples.iter().zip(&a.samples).any(|(x, y)| x.z != y.z), "{name}: the seed changed nothing");
     }
-    let out = tempfile::tempdir().unwrap();
-    let status = cli()
+    let out = common::tempdir();
+    let status = common::command()
         .args(["run", "scenarios/seas/physical_small.toml", "--out"])
         .arg(out.path().join("small"))
         .current_dir(common::root())
@@ -49,8 +44,8 @@ fn the_sea_scenarios_run_within_the_limits_and_repeat_bit_for_bit() {
 
 /// `diveplane run FILE --set SET` into a fresh folder: (success, stderr).
 fn run_with(file: &str, set: &str) -> (bool, String) {
-    let out = tempfile::tempdir().unwrap();
-    let o = cli()
+    let out = common::tempdir();
+    let o = common::command()
         .args(["run", file, "--set", set, "--out"])
         .arg(out.path().join("x"))
         .current_dir(common::root())

@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::{cli, s};
 use diveplane_sweep::store::read_table;
 use diveplane_sweep::{layout_of, Manifest, Shard, SweepOptions};
 use std::path::{Path, PathBuf};
@@ -63,7 +64,7 @@ fn manifest(dir: &Path) -> Manifest {
 
 #[test]
 fn results_are_bit_identical_across_threads_and_shards() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let whole = Shard { index: 0, count: 1 };
     let one = dir.path().join("t1");
@@ -117,7 +118,7 @@ fn results_are_bit_identical_across_threads_and_shards() {
 
 #[test]
 fn an_interrupted_sweep_resumes_to_the_same_result() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let whole = Shard { index: 0, count: 1 };
     let reference = dir.path().join("ref");
@@ -154,7 +155,7 @@ fn an_interrupted_sweep_resumes_to_the_same_result() {
 
 #[test]
 fn merge_rejects_missing_and_duplicated_ids() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let s0 = dir.path().join("s0");
     let s1 = dir.path().join("s1");
@@ -169,7 +170,7 @@ fn merge_rejects_missing_and_duplicated_ids() {
 }
 
 fn cli_error(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_diveplane")).args(args).output().unwrap();
+    let out = cli(args);
     assert!(!out.status.success(), "{args:?} should fail");
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!err.contains("panicked"), "{err}");
@@ -178,7 +179,7 @@ fn cli_error(args: &[&str]) -> String {
 
 #[test]
 fn bad_sweep_input_gets_a_clear_error() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let text = std::fs::read_to_string(&sweep).unwrap();
     let cases = [
@@ -209,41 +210,85 @@ fn bad_sweep_input_gets_a_clear_error() {
     assert_eq!(before, std::fs::read(done.join("runs.parquet")).unwrap());
 }
 
+/// bench_1000 (2,000 runs) in batches of 20: the first batch is on disk long before the last.
+fn small_batch_sweep(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml"))
+        .unwrap()
+        .replace(
+            "base = \"base_fig3_waves.toml\"",
+            &format!("base = {:?}", common::root().join("sweeps/base_fig3_waves.toml")),
+        )
+        .replace("batch_size = 500", "batch_size = 20");
+    let path = dir.join("sweep.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The finished batches in `out/parts` (a batch in flight has a hidden temporary name).
+fn finished_batches(out: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(out.join("parts")) else { return Vec::new() };
+    let mut parts: Vec<PathBuf> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().is_some_and(|n| !n.to_string_lossy().starts_with('.')))
+        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+        .collect();
+    parts.sort();
+    parts
+}
+
 #[test]
 fn sigint_keeps_finished_batches_and_resume_completes() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
+    let sweep = small_batch_sweep(dir.path());
     let out = dir.path().join("sig");
-    let sweep = common::root().join("sweeps/bench_1000.toml");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "2"])
+    let mut child = common::command()
+        .args(["sweep", s(&sweep), "--out", s(&out), "--threads", "2"])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2500));
-    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-    let status = child.wait().unwrap();
-    if status.success() {
-        return; // finished before the signal on a fast machine: nothing to resume
+    // Signal once the first batch is on disk: an interruption mid-sweep, whatever the speed.
+    let t0 = std::time::Instant::now();
+    while finished_batches(&out).is_empty() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the sweep ended ({status}) before its first batch was seen");
+        }
+        if t0.elapsed() > common::CLI_TIMEOUT {
+            let _ = child.kill();
+            panic!("no finished batch after {} s", common::CLI_TIMEOUT.as_secs());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
     }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let interrupted = child.wait_with_output().unwrap();
+    let err = common::stderr(&interrupted);
+    assert_eq!(interrupted.status.code(), Some(1), "an interrupted sweep fails: {err}");
+    assert!(err.contains("interrupted after") && err.contains("--resume"), "{err}");
+    assert!(!out.join("runs.parquet").exists(), "the sweep did not finish: {err}");
     let layout = layout_of(&manifest(&out));
-    let parts: Vec<PathBuf> = std::fs::read_dir(out.join("parts")).unwrap().map(|e| e.unwrap().path()).collect();
-    for p in &parts {
-        assert_eq!(read_table(p, &layout).unwrap().len(), 500, "{} is a complete batch", p.display());
+    let kept = finished_batches(&out);
+    assert!(!kept.is_empty() && kept.len() < 100, "{} of 100 batches kept", kept.len());
+    for p in &kept {
+        assert_eq!(read_table(p, &layout).unwrap().len(), 20, "{} is a complete batch", p.display());
     }
-    let ok = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume"])
-        .status()
-        .unwrap();
-    assert!(ok.success());
+    let resumed = cli(&["sweep", s(&sweep), "--out", s(&out), "--resume", "--threads", "2"]);
+    assert!(resumed.status.success(), "{}", common::stderr(&resumed));
+    let whole = dir.path().join("whole");
+    let uninterrupted = cli(&["sweep", s(&sweep), "--out", s(&whole), "--threads", "2"]);
+    assert!(uninterrupted.status.success(), "{}", common::stderr(&uninterrupted));
     assert_eq!(read_table(&out.join("runs.parquet"), &layout).unwrap().len(), 2000);
+    assert!(
+        std::fs::read(out.join("runs.parquet")).unwrap() == std::fs::read(whole.join("runs.parquet")).unwrap(),
+        "the resumed runs.parquet differs from an uninterrupted run's"
+    );
 }
 
 #[test]
 fn cli_sweep_draws_its_figures() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let out = dir.path().join("out");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_diveplane"))
+    let status = common::command()
         .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "2"])
         .status()
         .unwrap();
@@ -257,7 +302,7 @@ fn cli_sweep_draws_its_figures() {
 /// metric of a combined run (the foils', the adaptive laws' and the actuators').
 #[test]
 fn combined_laws_and_foils_can_be_swept() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let base = common::root().join("scenarios/combined/waves_depth_change.toml");
     let text = std::fs::read_to_string(&base)
         .unwrap()
@@ -314,10 +359,10 @@ values = [0.1]
 /// that does not exist yet starts the sweep.
 #[test]
 fn resume_on_a_missing_folder_starts_the_sweep() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let out = dir.path().join("not-yet");
-    let status = Command::new(env!("CARGO_BIN_EXE_diveplane"))
+    let status = common::command()
         .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume"])
         .status()
         .unwrap();
@@ -329,7 +374,7 @@ fn resume_on_a_missing_folder_starts_the_sweep() {
 /// one and two threads.
 #[test]
 fn a_sea_sweep_over_hs_and_seed_is_bit_identical_across_threads() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let text = std::fs::read_to_string(common::root().join("scenarios/comparison/lqi.toml"))
         .unwrap()
         .replace(
@@ -374,7 +419,7 @@ fn a_sea_sweep_over_hs_and_seed_is_bit_identical_across_threads() {
 /// Temporaries that a killed sweep left behind are gone once a later --resume finishes.
 #[test]
 fn a_finished_resume_leaves_no_temporaries() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let sweep = small_sweep(dir.path());
     let out = dir.path().join("out");
     let mut o = opts(out.clone(), 1, Shard { index: 0, count: 1 });

@@ -9,7 +9,7 @@ use diveplane_sweep::{layout_of, Manifest, Shard, SweepOptions};
 
 #[test]
 fn column_statistics_equal_row_statistics() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let base = common::root().join("sweeps/base_fig3_waves.toml");
     let sweep = dir.path().join("s.toml");
     std::fs::write(

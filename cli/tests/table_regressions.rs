@@ -5,31 +5,12 @@
 
 mod common;
 
+use common::{cli_bounded, s};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-/// Runs the CLI; a kill-switch (not an assertion on time) stops a hang from hanging the suite.
-fn cli(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_diveplane"))
-        .args(args)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = std::time::Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t0.elapsed().as_secs() > 300 {
-            let _ = child.kill();
-            panic!("{args:?} still running after 300 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
-}
 
 /// Asserts a clean refusal: non-zero exit, no panic, one line, every needle present, no "diverged".
 fn refused(args: &[&str], needles: &[&str]) -> String {
-    let out = cli(args);
+    let out = cli_bounded(args);
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
     assert!(!err.contains("panicked") && err.trim_end().lines().count() == 1, "{args:?}: {err}");
@@ -38,10 +19,6 @@ fn refused(args: &[&str], needles: &[&str]) -> String {
         assert!(err.contains(n), "{n:?} missing from {err}");
     }
     err
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// A copy of the paper vehicle with `key = { value = ...` of one parameter replaced, and a
@@ -68,7 +45,7 @@ fn implausible_vehicle_scales_and_coefficients_are_refused_with_their_range() {
         ("m_q", "-1e308", "hydrodynamics.m_q"),
         ("density", "0.001", "reference.density"),
     ] {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = common::tempdir();
         let (vehicle, scenario) = vehicle_with(dir.path(), key, value);
         let out = dir.path().join("out");
         let shown = value.trim_start_matches('-');
@@ -80,7 +57,7 @@ fn implausible_vehicle_scales_and_coefficients_are_refused_with_their_range() {
 
 #[test]
 fn a_hundred_thousand_crossflow_stations_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let n = 100_000;
     let xs: Vec<String> = (0..n).map(|i| format!("{:.6}", -0.6 + 1.2 * i as f64 / (n - 1) as f64)).collect();
     let table = format!(
@@ -109,7 +86,7 @@ fn the_discrete_pitch_model_refuses_implausible_operating_points() {
 
 #[test]
 fn pitch_set_points_beyond_the_model_limit_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let scenario = common::root().join("scenarios/combined/pitch_setpoint.toml");
     // This one hung in plotters' tick search after the run.
@@ -143,7 +120,7 @@ fn calibrating_to_a_vanishing_camber_is_refused_not_printed_as_nan() {
         &["--target-camber-mm", "1e-308", "camber_ref", "plausible range"],
     );
     assert!(!err.contains("NaN") && !err.contains("inf"), "{err}");
-    let out = cli(&["calibrate", s(&fig3), "--target-camber-mm", "26.3"]);
+    let out = cli_bounded(&["calibrate", s(&fig3), "--target-camber-mm", "26.3"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success() && text.contains("885.14"), "{text}");
     assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
@@ -151,7 +128,7 @@ fn calibrating_to_a_vanishing_camber_is_refused_not_printed_as_nan() {
 
 #[test]
 fn sample_and_step_counts_beyond_the_limits_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let fig3 = common::paper_scenario("fig3_nominal");
     let waves = common::root().join("sweeps/base_fig3_waves.toml");
@@ -185,7 +162,7 @@ fn sample_and_step_counts_beyond_the_limits_are_refused() {
 
 #[test]
 fn non_finite_and_implausible_scenario_values_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let fig3 = common::paper_scenario("fig3_nominal");
     let f = s(&fig3);
@@ -232,7 +209,7 @@ fn non_finite_and_implausible_scenario_values_are_refused() {
 
 #[test]
 fn referenced_paths_that_are_not_regular_files_are_refused_by_the_referring_field() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let out = dir.path().join("out");
     let bench = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml")).unwrap();
     let fig3 = std::fs::read_to_string(common::paper_scenario("fig3_nominal")).unwrap();
@@ -265,13 +242,13 @@ fn referenced_paths_that_are_not_regular_files_are_refused_by_the_referring_fiel
 
 #[test]
 fn extreme_gains_run_in_bounded_time_or_stop_with_the_time_they_diverged() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     for (scenario, name) in [
         (common::paper_scenario("fig3_nominal"), "rk4"),
         (common::root().join("sweeps/base_fig3_waves.toml"), "dopri5"),
     ] {
         let out = dir.path().join(name);
-        let o = cli(&["run", s(&scenario), "--out", s(&out), "--set", "controller.k1=1e6"]);
+        let o = cli_bounded(&["run", s(&scenario), "--out", s(&out), "--set", "controller.k1=1e6"]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!err.contains("panicked"), "{err}");
         match o.status.code() {
@@ -293,7 +270,7 @@ fn extreme_gains_run_in_bounded_time_or_stop_with_the_time_they_diverged() {
 
 #[test]
 fn a_grid_of_a_hundred_thousand_values_plans_quickly_and_is_bounded_by_batches() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let text = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml")).unwrap();
     let values: Vec<String> = (0..100_000).map(|i| format!("{}", i as f64 * 1e-5)).collect();
     let sweep = dir.path().join("grid.toml");
@@ -308,7 +285,7 @@ fn a_grid_of_a_hundred_thousand_values_plans_quickly_and_is_bounded_by_batches()
     )
     .unwrap();
     let out = dir.path().join("out");
-    let o = cli(&["sweep", s(&sweep), "--out", s(&out), "--stop-after-batches", "1"]);
+    let o = cli_bounded(&["sweep", s(&sweep), "--out", s(&out), "--stop-after-batches", "1"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked") && err.contains("interrupted after 500 of 100000 runs"), "{err}");
     let manifest: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweep.json")).unwrap()).unwrap();
@@ -326,7 +303,7 @@ fn a_grid_of_a_hundred_thousand_values_plans_quickly_and_is_bounded_by_batches()
 /// folder path as its vehicle gave "`.: cannot read file`" without the base or the field.
 #[test]
 fn a_sweep_base_naming_a_bad_vehicle_names_the_base_and_its_field() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let bench = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml")).unwrap();
     let base = std::fs::read_to_string(common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
     std::fs::write(dir.path().join("sweep.toml"), bench.replace("base_fig3_waves.toml", "base.toml")).unwrap();
@@ -349,7 +326,7 @@ fn a_sweep_base_naming_a_bad_vehicle_names_the_base_and_its_field() {
 /// adaptive run crawl towards its step budget (a sweep of them outlived the kill-switch).
 #[test]
 fn a_wave_faster_than_any_sea_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let waves = common::root().join("sweeps/base_fig3_waves.toml");
     refused(
         &["run", s(&waves), "--out", s(&dir.path().join("out")), "--set", "waves.frequency_rad_s=5.817e6"],
@@ -361,7 +338,7 @@ fn a_wave_faster_than_any_sea_is_refused() {
 /// of 10^7 but took over a minute to write as CSV and draw on a loaded machine.
 #[test]
 fn a_million_samples_is_the_limit() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let fig3 = common::paper_scenario("fig3_nominal");
     refused(
         &["run", s(&fig3), "--out", s(&dir.path().join("out")), "--set", "simulation.sample_s=1e-5"],

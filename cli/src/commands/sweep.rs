@@ -53,7 +53,7 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
         stop_after_batches,
     };
     let t0 = std::time::Instant::now();
-    let outcome = diveplane_sweep::run(&sweep, &opts);
+    let outcome = diveplane_sweep::run(sweep, &opts);
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

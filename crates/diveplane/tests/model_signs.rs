@@ -60,7 +60,7 @@ fn fluid_velocity_enters_the_depth_kinematics() {
 
 #[test]
 fn a_station_table_equal_to_the_constant_breadth_gives_the_same_model() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let table = common::edited(
         &common::paper_vehicle(),
         &[(

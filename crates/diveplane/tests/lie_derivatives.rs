@@ -63,7 +63,7 @@ fn b_star_at_rest_is_the_linear_value_minus_mu1_kp() {
 
 /// The paper vehicle with a tapered four-station breadth table instead of the constant breadth.
 fn station_controller() -> (DorsalOnlyController, VehicleModel) {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let table = common::edited(
         &common::paper_vehicle(),
         &[(

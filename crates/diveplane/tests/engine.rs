@@ -63,7 +63,7 @@ fn reruns_are_bit_identical() {
 
 #[test]
 fn second_order_command_and_sign_switching_run() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let s = common::fig3_with(
         dir.path(),
         &common::paper_vehicle(),
@@ -78,7 +78,7 @@ fn second_order_command_and_sign_switching_run() {
 
 #[test]
 fn a_vanishing_b_star_stops_the_run_with_time_and_state() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     // b* varies with the state through the crossflow terms; demanding 99.99999 % of b*(0) trips the guard.
     let s = common::fig3_with(
         dir.path(),

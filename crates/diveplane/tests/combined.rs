@@ -68,7 +68,7 @@ fn pitch_setpoint_reaches_two_degrees_at_the_cycle_instants() {
 #[test]
 fn tip_travel_changes_only_on_cycle_boundaries_for_any_step() {
     for (integrator, step) in [("rk4", "step_s = 0.0007"), ("dopri5", "max_step_s = 0.01")] {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = common::tempdir();
         let line = format!("vehicle = {:?}", common::paper_vehicle().to_str().unwrap());
         let sim = format!("integrator = \"{integrator}\"\n{step}");
         let path = common::edited(

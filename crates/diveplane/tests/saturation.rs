@@ -15,7 +15,7 @@ fn fig3_limited(dir: &std::path::Path, limit: Option<f64>) -> diveplane::scenari
 
 #[test]
 fn tighter_camber_limits_cost_tracking_not_the_vehicle() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = common::tempdir();
     let free = fig3_limited(dir.path(), None);
     assert!(free.actuators.is_none(), "no limit, no actuator metrics (the paper's summary is unchanged)");
     let mut previous = free.max_depth_error_m;

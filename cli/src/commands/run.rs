@@ -61,7 +61,7 @@ fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
     }
     facts.push(format!("vehicle {}", scenario.nominal.name));
     if l.disturbance().is_some() {
-        facts.push("waves".into());
+        facts.push(diveplane::disturbance::Disturbance::describe(l.disturbance()));
     }
     let max = l.camber_actuator().max();
     if max.is_finite() {

@@ -4,6 +4,8 @@
 //! Python layer (`python/diveplane/`) as raw little-endian `f64` buffers and JSON text that
 //! the Python side turns into numpy arrays, dicts and pyarrow tables.
 
+#![warn(missing_docs)]
+
 use diveplane::analysis::analyze_plant;
 use diveplane::config::{parse_toml, set_toml_path, ConfigError};
 use diveplane::output::{panels, timeseries};

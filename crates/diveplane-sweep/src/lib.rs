@@ -3,6 +3,8 @@
 //! interruption, and shardable across machines (`--shard K/N`, merged by
 //! [`merge`]). Run `id`'s result depends only on the sweep file and `id`.
 
+#![warn(missing_docs)]
+
 pub mod plan;
 pub mod stats;
 pub mod store;

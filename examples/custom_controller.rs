@@ -56,8 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let closed_loop = ClosedLoop::new(plant, law, command)?
         .with_camber_actuator(CamberActuator::new(Some(0.04), None, None)?)?
         .with_disturbance(WaveDisturbance::paper_section_c());
-    // The plant's 4 states and the command model's 4; this law has none of its own.
-    let run = closed_loop.run::<_, 8>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 40.0, dt: 0.01 });
+    let run = closed_loop.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 40.0, dt: 0.01 });
     let stats = run.outcome?;
     let last = run.samples.last().ok_or("no samples")?;
     let peak = run.samples.iter().map(|s| s.delta.abs()).fold(0.0, f64::max);

@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // The same loop, stepped: the step API lands on events and returns every accepted step.
     let closed_loop = scenario.closed_loop.clone();
-    let x0 = closed_loop.initial_state::<9>(scenario.initial)?;
+    let x0 = closed_loop.initial_state(scenario.initial);
     let mut sim = Simulation::new(closed_loop, DormandPrince::new(Tolerances::default()), x0, 40.0);
     let mut steps = 0;
     while let Some(step) = sim.step()? {

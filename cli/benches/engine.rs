@@ -4,10 +4,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use diveplane::scenario::{Integrator, Scenario, ScenarioDepthLaw};
-use diveplane::sim::{OdeSystem, Tolerances};
+use diveplane::sim::{LoopState, OdeSystem, Tolerances};
 use diveplane::vehicle::Forcing;
 use diveplane_sweep::{Shard, SweepOptions};
-use nalgebra::SVector;
 use std::path::Path;
 
 fn fig3() -> Scenario {
@@ -25,9 +24,10 @@ fn hot_path(c: &mut Criterion) {
     });
     let r = l.command().reference(5.0);
     c.bench_function("controller_eq56", |b| b.iter(|| controller.camber(black_box(&x), 0.01, &r)));
-    // Plant (4), the integral of Eq. (52), and the command model (4).
-    let xl = SVector::<f64, 9>::from([0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);
-    c.bench_function("closed_loop_rhs", |b| b.iter(|| OdeSystem::<9>::rhs(l, black_box(5.0), black_box(&xl))));
+    // Plant (4), the integral of Eq. (52), and the command model (4); the rest is padding.
+    let mut xl = LoopState::zeros();
+    xl.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);
+    c.bench_function("closed_loop_rhs", |b| b.iter(|| l.rhs(black_box(5.0), black_box(&xl))));
 }
 
 fn whole_runs(c: &mut Criterion) {

@@ -32,8 +32,7 @@
 //! let plant = VehicleModel::new(&vehicle);
 //! let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
 //! let closed = ClosedLoop::new(plant, DepthPd, command).unwrap();
-//! // 4 plant states and the 4 of the fourth-order command model.
-//! let run = closed.run::<_, 8>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 2.0, dt: 0.1 });
+//! let run = closed.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 2.0, dt: 0.1 });
 //! assert_eq!(run.samples.len(), 21);
 //! ```
 #![warn(missing_docs)]

@@ -104,7 +104,7 @@ fn the_simulated_passive_vehicle_has_the_frequency_domain_response() {
         // Start on the linear steady state, so that the slow modes are not excited and the
         // record is the forced response alone.
         let x0 = r.state.map(|c| c.re);
-        let run = ClosedLoop::new(m.clone(), HeldFins, command).unwrap().with_disturbance(sea.clone()).run::<_, 8>(
+        let run = ClosedLoop::new(m.clone(), HeldFins, command).unwrap().with_disturbance(sea.clone()).run(
             Rk4::new(1e-3),
             x0,
             Sampling { t_end: 30.0, dt: 0.01 },

@@ -436,7 +436,7 @@ mod tests {
         let analysis = analyze(&plant).unwrap();
         let law = LqiDepth::new(&analysis, LqiWeights::default()).unwrap();
         let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
-        let run = ClosedLoop::new(plant, law, command).unwrap().run::<_, 9>(
+        let run = ClosedLoop::new(plant, law, command).unwrap().run(
             Rk4::new(1e-3),
             [0.0; 4],
             Sampling { t_end: 60.0, dt: 0.05 },

@@ -505,7 +505,7 @@ mod tests {
         let plant = paper();
         let analysis = analyze(&plant).unwrap();
         let law = DepthPid::tuned(&analysis, DEFAULT_BANDWIDTH).unwrap();
-        let run = ClosedLoop::new(plant, law, command()).unwrap().run::<_, 10>(
+        let run = ClosedLoop::new(plant, law, command()).unwrap().run(
             Rk4::new(1e-3),
             [0.0; 4],
             Sampling { t_end: 60.0, dt: 0.05 },
@@ -519,10 +519,10 @@ mod tests {
         let analysis = analyze(&plant).unwrap();
         let law = CascadedPid::tuned(&analysis, DEFAULT_BANDWIDTH, 0.35).unwrap();
         let closed = ClosedLoop::new(plant, law, command()).unwrap();
-        let run = closed.run::<_, 9>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
+        let run = closed.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
         settles_at_one_metre(&run, 45.0);
         let limited = closed.with_camber_actuator(CamberActuator::new(Some(0.04), None, None).unwrap()).unwrap();
-        let run = limited.run::<_, 9>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
+        let run = limited.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
         settles_at_one_metre(&run, 45.0);
     }
 

@@ -22,8 +22,8 @@ use crate::control::{
 use crate::disturbance::sea::{IrregularSea, RegularTrain, SeaBody, SeaState};
 use crate::disturbance::{Disturbance, RegularWave, WaveDisturbance};
 use crate::foils::{FoilCoefficientModel, FoilPair, FoilSettings};
-use crate::sim::{ClosedLoop, CycleLog, DormandPrince, LoopRun, PitchSetpoint, Rk4, Sample, Sampling, SimError};
-use crate::sim::{StepStats, Stepper, Tolerances};
+use crate::sim::{ClosedLoop, CycleLog, DormandPrince, PitchSetpoint, Rk4, Sample, Sampling, SimError};
+use crate::sim::{StepStats, Tolerances};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use std::path::{Path, PathBuf};
 
@@ -66,24 +66,6 @@ pub enum Integrator {
 
 /// The closed loop every scenario runs.
 pub type ScenarioLoop = ClosedLoop<ScenarioDepthLaw, ScenarioPitchLaw, ScenarioDisturbance>;
-
-/// Runs a scenario loop with its state count: plant 4, camber actuator 0-1, depth law 1-5,
-/// command model 2 or 4.
-fn run_sized<St>(l: &ScenarioLoop, stepper: St, x0: [f64; 4], s: Sampling) -> LoopRun
-where
-    St: Stepper<7> + Stepper<8> + Stepper<9> + Stepper<10> + Stepper<11> + Stepper<12> + Stepper<13> + Stepper<14>,
-{
-    match l.state_len() {
-        7 => l.run::<St, 7>(stepper, x0, s),
-        8 => l.run::<St, 8>(stepper, x0, s),
-        9 => l.run::<St, 9>(stepper, x0, s),
-        10 => l.run::<St, 10>(stepper, x0, s),
-        11 => l.run::<St, 11>(stepper, x0, s),
-        12 => l.run::<St, 12>(stepper, x0, s),
-        13 => l.run::<St, 13>(stepper, x0, s),
-        _ => l.run::<St, 14>(stepper, x0, s),
-    }
-}
 
 /// The disturbances a scenario file can name.
 #[derive(Clone, Debug)]
@@ -629,7 +611,7 @@ impl Scenario {
                 .with_disturbance(ScenarioDisturbance::Calm);
             let sampling = Sampling { t_end: horizon, dt: period };
             let stepper = Rk4::new((period / 10.0).min(2e-3));
-            let run = run_sized(&probe_loop, stepper, [0.0; 4], sampling);
+            let run = probe_loop.run(stepper, [0.0; 4], sampling);
             match run.outcome {
                 Ok(_) => Ok(run.samples.iter().map(|s| s.delta_cmd).collect()),
                 Err(e) => Err(ConfigError::invalid(
@@ -777,19 +759,12 @@ impl Scenario {
         .map_err(|e| ConfigError::invalid(path, format!("waves.{}", e.field), e.to_string()))
     }
 
-    fn run_loop<St>(&self, stepper: St) -> LoopRun
-    where
-        St: Stepper<7> + Stepper<8> + Stepper<9> + Stepper<10> + Stepper<11> + Stepper<12> + Stepper<13> + Stepper<14>,
-    {
-        run_sized(&self.closed_loop, stepper, self.initial, self.sampling)
-    }
-
     /// Simulates the scenario.
     pub fn run(&self) -> Result<RunResult, RunFailure> {
         let target = self.target_depth();
         let run = match self.integrator {
-            Integrator::Rk4 { step } => self.run_loop(Rk4::new(step)),
-            Integrator::Dopri5(tol) => self.run_loop(DormandPrince::new(tol)),
+            Integrator::Rk4 { step } => self.closed_loop.run(Rk4::new(step), self.initial, self.sampling),
+            Integrator::Dopri5(tol) => self.closed_loop.run(DormandPrince::new(tol), self.initial, self.sampling),
         };
         match run.outcome {
             Ok(stats) => {

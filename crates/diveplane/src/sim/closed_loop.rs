@@ -6,7 +6,9 @@
 //! A_i changes only there.
 //!
 //! Loop state: `(z, w, q, theta [, delta], law states..., reference states...)`; the applied
-//! camber delta is a state only when the actuator has a lag. The command generator's model
+//! camber delta is a state only when the actuator has a lag. It lives in a fixed-capacity
+//! [`LoopState`] of [`MAX_STATES`] components whose first [`ClosedLoop::state_len`] are live
+//! (the rest stay exactly zero), so a caller never names the state size. The command generator's model
 //! is integrated with the plant rather than evaluated in closed form: the law compares the
 //! reference with the stepper's approximation of the state, and with an exact reference it
 //! would answer the stepper's own truncation error through its high gains, which costs an
@@ -26,6 +28,9 @@ use nalgebra::SVector;
 
 /// The largest loop state the name table holds (plant 4 + actuator 1 + law states + reference 4).
 pub const MAX_STATES: usize = 16;
+
+/// The loop state: [`MAX_STATES`] components, the first [`ClosedLoop::state_len`] live.
+pub type LoopState = SVector<f64, MAX_STATES>;
 
 /// The command generator's states, integrated with the loop.
 const REFERENCE_STATES: [&str; 4] = ["y_r", "y_r_d1", "y_r_d2", "y_r_d3"];
@@ -162,8 +167,8 @@ pub struct LoopRun {
     pub outcome: Result<StepStats, SimError>,
 }
 
-struct Evaluation<const N: usize> {
-    dx: SVector<f64, N>,
+struct Evaluation {
+    dx: LoopState,
     command: DepthCommand,
     applied: f64,
     foil: FoilForcing,
@@ -370,37 +375,25 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     }
 
     /// The loop state at rest at plant state `initial`: the actuator at the trim-free zero,
-    /// the law's states at their initial values. Errors if `N` is not [`Self::state_len`].
-    pub fn initial_state<const N: usize>(&self, initial: [f64; 4]) -> Result<SVector<f64, N>, SimError> {
-        if N != self.len {
-            return Err(SimError::Settings(format!(
-                "this loop has {} states ({}), not {N}",
-                self.len,
-                self.state_names().join(", ")
-            )));
-        }
-        let mut x = SVector::<f64, N>::zeros();
+    /// the law's states at their initial values.
+    pub fn initial_state(&self, initial: [f64; 4]) -> LoopState {
+        let mut x = LoopState::zeros();
         x.as_mut_slice()[..4].copy_from_slice(&initial);
         let off = self.offset();
         let r = self.reference_offset();
         self.depth.initial_aux(&mut x.as_mut_slice()[off..r]);
-        self.command.model_initial(&mut x.as_mut_slice()[r..]);
-        Ok(x)
+        self.command.model_initial(&mut x.as_mut_slice()[r..self.len]);
+        x
     }
 
     /// The law, the actuator and the disturbance at `(t, x)`, and with `plant` also the
     /// plant's derivative (samples and events need only the former).
-    fn evaluate<const N: usize>(
-        &self,
-        t: f64,
-        x: &SVector<f64, N>,
-        plant: bool,
-    ) -> Result<Evaluation<N>, ControlError> {
+    fn evaluate(&self, t: f64, x: &LoopState, plant: bool) -> Result<Evaluation, ControlError> {
         let p = [x[0], x[1], x[2], x[3]];
-        let (off, gov) = (self.offset(), self.reference_offset());
-        let mut dx = SVector::<f64, N>::zeros();
+        let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
+        let mut dx = LoopState::zeros();
         let target = self.governor.as_ref().map_or_else(|| self.command.target_depth(), ReferenceGovernor::target);
-        let reference = self.command.model_reference(&x.as_slice()[gov..], target, &mut dx.as_mut_slice()[gov..]);
+        let reference = self.command.model_reference(&x.as_slice()[gov..len], target, &mut dx.as_mut_slice()[gov..len]);
         let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
         let input =
             DepthInput { t, x: p, aux: &x.as_slice()[off..gov], reference, foil, camber_max: self.camber.max() };
@@ -432,7 +425,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     }
 
     /// The output sample at time `t` and loop state `x`.
-    pub fn sample<const N: usize>(&self, t: f64, x: &SVector<f64, N>) -> Result<Sample, ControlError> {
+    pub fn sample(&self, t: f64, x: &LoopState) -> Result<Sample, ControlError> {
         let ev = self.evaluate(t, x, false)?;
         let (st, tip) = match &self.foils {
             Some(f) => (self.cycles.st, self.cycles.st.map(|s| f.tip_travel(s))),
@@ -463,24 +456,13 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         })
     }
 
-    /// Runs the loop with `N` = [`Self::state_len`] states from plant state `initial`,
-    /// sampling on `sampling`. The samples taken before a failure are kept.
-    pub fn run<St: Stepper<N>, const N: usize>(&self, stepper: St, initial: [f64; 4], sampling: Sampling) -> LoopRun
+    /// Runs the loop from plant state `initial`, sampling on `sampling`. The samples taken
+    /// before a failure are kept.
+    pub fn run<St: Stepper<MAX_STATES>>(&self, stepper: St, initial: [f64; 4], sampling: Sampling) -> LoopRun
     where
         Self: Clone,
     {
-        let x0 = match self.initial_state::<N>(initial) {
-            Ok(x) => x,
-            Err(e) => {
-                return LoopRun {
-                    samples: Vec::new(),
-                    cycles: Vec::new(),
-                    clip_count: 0,
-                    estimate_max_abs: 0.0,
-                    outcome: Err(e),
-                }
-            }
-        };
+        let x0 = self.initial_state(initial);
         let off = self.offset();
         let estimates: Vec<usize> = (off..self.len).filter(|&i| self.names[i].ends_with("_hat")).collect();
         let mut samples = Vec::with_capacity(sampling.count());
@@ -501,25 +483,28 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     }
 }
 
-impl<D: DepthLaw, P: PitchLaw, W: Disturbance, const N: usize> OdeSystem<N> for ClosedLoop<D, P, W> {
+impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedLoop<D, P, W> {
     type Fault = ControlError;
-    fn rhs(&self, t: f64, x: &SVector<f64, N>) -> Result<SVector<f64, N>, ControlError> {
+    fn rhs(&self, t: f64, x: &LoopState) -> Result<LoopState, ControlError> {
         Ok(self.evaluate(t, x, true)?.dx)
+    }
+    fn dimension(&self) -> usize {
+        self.len
     }
 }
 
-impl<D: DepthLaw, P: PitchLaw, W: Disturbance, const N: usize> Monitored<N> for ClosedLoop<D, P, W> {
+impl<D: DepthLaw, P: PitchLaw, W: Disturbance> Monitored<MAX_STATES> for ClosedLoop<D, P, W> {
     fn state_names(&self) -> &[&'static str] {
         &self.names[..self.len]
     }
-    fn out_of_range(&self, x: &SVector<f64, N>) -> Option<Divergence> {
+    fn out_of_range(&self, x: &LoopState) -> Option<Divergence> {
         let limit = self.plant.theta_max;
         if x[3].abs() >= limit {
             return Some(Divergence::PitchLimit { theta: x[3].abs(), limit });
         }
         self.disturbance.breached(x[0]).map(|depth| Divergence::Breached { depth })
     }
-    fn actuator_at_limit(&self, t: f64, x: &SVector<f64, N>) -> Option<&'static str> {
+    fn actuator_at_limit(&self, t: f64, x: &LoopState) -> Option<&'static str> {
         let ev = self.evaluate(t, x, false).ok()?;
         if self.camber.at_limit(ev.applied, ev.command.delta) {
             return Some("camber");
@@ -534,7 +519,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance, const N: usize> Monitored<N> for 
             (a, b) => a.or(b),
         }
     }
-    fn on_event(&mut self, t: f64, x: &SVector<f64, N>) -> Result<(), ControlError> {
+    fn on_event(&mut self, t: f64, x: &LoopState) -> Result<(), ControlError> {
         // Events within a hair of each other are one event, so no sliver step separates them.
         let due = |te: f64| te <= t + 1e-9 * t.abs().max(1.0);
         if self.next_cycle().is_some_and(due) {
@@ -556,7 +541,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         Some(self.cycles.next as f64 * foils.period())
     }
 
-    fn flap_cycle<const N: usize>(&mut self, t: f64, x: &SVector<f64, N>) {
+    fn flap_cycle(&mut self, t: f64, x: &LoopState) {
         let theta_err = x[3] - self.setpoint.at(t);
         let Some(foils) = &self.foils else { return };
         let st_star = foils.st_star();

@@ -17,9 +17,11 @@ pub struct NamedState {
 }
 
 impl NamedState {
-    /// Names `x` with `names`.
+    /// Names `x` with `names`: the first `names.len()` components (a fixed-capacity state
+    /// holds zeros beyond its live ones, which are not part of it).
     pub fn new<const N: usize>(names: &[&'static str], x: &SVector<f64, N>) -> Self {
-        Self { names: names.to_vec(), values: x.iter().copied().collect() }
+        let values = x.iter().take(names.len()).copied().collect();
+        Self { names: names.to_vec(), values }
     }
     /// The value of the state called `name`.
     pub fn get(&self, name: &str) -> Option<f64> {

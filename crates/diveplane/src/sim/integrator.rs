@@ -13,6 +13,11 @@ pub trait OdeSystem<const N: usize> {
     type Fault: std::fmt::Display;
     /// `f(t, x)`.
     fn rhs(&self, t: f64, x: &SVector<f64, N>) -> Result<SVector<f64, N>, Self::Fault>;
+    /// The live components, `x[..dimension()]` (at most N): a system in a fixed-capacity
+    /// vector keeps the rest at exactly zero, and error norms average over these alone.
+    fn dimension(&self) -> usize {
+        N
+    }
 }
 
 /// Why a step failed.
@@ -237,13 +242,20 @@ const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
 impl DormandPrince {
-    fn error_norm<const N: usize>(&self, x: &SVector<f64, N>, x1: &SVector<f64, N>, err: &SVector<f64, N>) -> f64 {
+    /// RMS of the scaled error over the `n` live components.
+    fn error_norm<const N: usize>(
+        &self,
+        n: usize,
+        x: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        err: &SVector<f64, N>,
+    ) -> f64 {
         let mut acc = 0.0;
-        for i in 0..N {
+        for i in 0..n {
             let sc = self.tol.atol + self.tol.rtol * x[i].abs().max(x1[i].abs());
             acc += (err[i] / sc).powi(2);
         }
-        (acc / N as f64).sqrt()
+        (acc / n as f64).sqrt()
     }
 
     /// Hairer's starting step guess.
@@ -254,12 +266,13 @@ impl DormandPrince {
         x: &SVector<f64, N>,
         f: &SVector<f64, N>,
     ) -> Result<f64, StepError<S::Fault>> {
+        let n = sys.dimension().min(N);
         let zero = SVector::<f64, N>::zeros();
-        let d0 = self.error_norm(x, x, &(x - zero));
-        let d1 = self.error_norm(x, x, f);
+        let d0 = self.error_norm(n, x, x, &(x - zero));
+        let d1 = self.error_norm(n, x, x, f);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let f1 = eval(sys, t + h0, &(x + f * h0), &mut self.stats)?;
-        let d2 = self.error_norm(x, x, &(f1 - f)) / h0;
+        let d2 = self.error_norm(n, x, x, &(f1 - f)) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         Ok((100.0 * h0).min(h1).min(self.tol.h_max))
     }
@@ -278,6 +291,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             Some(h) => h,
             None => self.initial_step(sys, t, x, f)?,
         };
+        let n = sys.dimension().min(N);
         let mut rejected_here = false;
         loop {
             if h < self.tol.h_min {
@@ -295,7 +309,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             let x1 = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * hh;
             let k7 = eval(sys, t1, &x1, st)?;
             let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * hh;
-            let en = self.error_norm(x, &x1, &err);
+            let en = self.error_norm(n, x, &x1, &err);
             let st = &mut self.stats;
             let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
             if en <= 1.0 && en.is_finite() {

@@ -6,6 +6,6 @@ pub mod closed_loop;
 pub mod driver;
 pub mod integrator;
 
-pub use closed_loop::{ClosedLoop, CycleLog, LoopRun, PitchSetpoint, Sample};
+pub use closed_loop::{ClosedLoop, CycleLog, LoopRun, LoopState, PitchSetpoint, Sample, MAX_STATES};
 pub use driver::{integrate, Divergence, Monitored, NamedState, Sampling, SimError, Simulation, Stepped};
 pub use integrator::{DormandPrince, OdeSystem, Rk4, Step, StepStats, Stepper, Tolerances};

@@ -4,6 +4,7 @@
 //! alone (a counter-based generator), so results do not depend on threads or shards.
 
 use diveplane::config::{load_toml, resolve_beside, ConfigError};
+use diveplane::math::rng::SplitMix64;
 use diveplane::scenario::ScenarioFile;
 use diveplane::vehicle::SCALABLE;
 use serde::{Deserialize, Serialize};
@@ -134,17 +135,11 @@ pub struct Plan {
     grids: Vec<Axis>,
 }
 
-/// SplitMix64: a counter-based generator; `mix(seed, stream, index)` is a pure function.
-fn splitmix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// A uniform number in (0, 1) that depends only on (seed, sample, stream).
+/// A uniform number in (0, 1) that depends only on (seed, sample, stream): SplitMix64
+/// hashes chained, so every draw is a pure function of its coordinates.
 pub fn unit(seed: u64, sample: u64, stream: u64) -> f64 {
-    let h = splitmix(splitmix(splitmix(seed) ^ sample) ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    let hash = SplitMix64::hash;
+    let h = hash(hash(hash(seed) ^ sample) ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03));
     ((h >> 11) as f64 + 0.5) / (1u64 << 53) as f64
 }
 

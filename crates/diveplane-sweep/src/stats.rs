@@ -3,6 +3,7 @@
 //! influential parameters (by Spearman rank correlation).
 
 use super::store::{Layout, Row, Status};
+use diveplane::math::rng::SplitMix64;
 use diveplane::output::panels::{Panel, Series};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -155,13 +156,10 @@ impl Columns for [Row] {
 /// than a thinned one does, and costs minutes of rendering and a huge SVG.
 pub const MAX_SCATTER_POINTS: usize = 20_000;
 
-/// SplitMix64's finaliser: which runs a thinned scatter shows. A hash, not every k-th run,
+/// Which runs a thinned scatter shows: a SplitMix64 hash of the run id, not every k-th run,
 /// because run ids interleave grid points (every even run is the same grid value).
 fn scatter_hash(i: u64) -> u64 {
-    let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    SplitMix64::hash(i)
 }
 
 fn finite(v: &[Option<f64>]) -> Vec<f64> {

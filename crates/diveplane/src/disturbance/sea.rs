@@ -41,6 +41,7 @@
 //! `sin_cos` per component.
 
 use super::{Disturbance, DisturbanceError};
+use crate::math::rng::SplitMix64;
 use crate::vehicle::{FlowKinematics, Forcing};
 use std::f64::consts::PI;
 
@@ -143,14 +144,6 @@ struct Component {
     mean_velocity: f64,
     /// Amplitude of q_f at d = 0, `a omega kappa j(u)` (rad/s).
     pitch_rate: f64,
-}
-
-/// The i-th output (from 0) of SplitMix64 seeded with `seed` (Steele, Lea & Flood, 2014).
-pub fn splitmix64(seed: u64, i: u64) -> u64 {
-    let mut z = seed.wrapping_add(i.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// The JONSWAP spectral density S(omega) (m² s/rad) of the module doc.
@@ -260,7 +253,7 @@ impl IrregularSea {
                     .map(|i| {
                         let omega = lo + (i as f64 + 0.5) * dw;
                         let a = (2.0 * jonswap(omega, sea.hs_m, sea.tp_s, sea.gamma) * dw).sqrt();
-                        let bits = splitmix64(sea.seed, i as u64) >> 11;
+                        let bits = SplitMix64::nth(sea.seed, i as u64) >> 11;
                         (omega, a, 2.0 * PI * (bits as f64 / (1u64 << 53) as f64))
                     })
                     .collect();

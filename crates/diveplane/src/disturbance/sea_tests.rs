@@ -52,9 +52,6 @@ fn determinism_and_seeds() {
     let t = 3.7;
     assert_eq!(a.flow(t, 0.5), b.flow(t, 0.5));
     assert!((a.flow(t, 0.5).unwrap().w - c.flow(t, 0.5).unwrap().w).abs() > 1e-9);
-    // Pinned SplitMix64 outputs (reference values of the published generator, seed 0).
-    assert_eq!(splitmix64(0, 0), 0xE220_A839_7B1D_CDAF);
-    assert_eq!(splitmix64(0, 1), 0x6E78_9E6A_A1B9_65F4);
 }
 
 #[test]

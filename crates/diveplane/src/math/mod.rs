@@ -1,7 +1,9 @@
-//! Numerical building blocks: dual numbers, polynomials, quadrature weights.
+//! Numerical building blocks: dual numbers, polynomials, quadrature weights, and the one
+//! pseudorandom generator (SplitMix64).
 
 pub mod dual;
 pub mod poly;
+pub mod rng;
 
 /// Composite Simpson weight of node `j` of `n` (even) intervals: 1, 4, 2, 4, ..., 4, 1.
 pub fn simpson_weight(j: usize, n: usize) -> f64 {

@@ -56,10 +56,10 @@ pub mod prelude {
     pub use crate::analysis::{analyze, LinearAnalysis};
     pub use crate::control::{
         AdaptivePredictive, AdaptiveSliding, CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw,
-        DorsalOnlyController, DorsalOnlyGains, FoilForcing, HeldFoils, PitchLaw, PitchRequest, Switching,
+        DorsalOnlyController, DorsalOnlyGains, HeldFoils, PitchLaw, PitchRequest, Switching,
     };
     pub use crate::disturbance::{Calm, Disturbance, RegularWave, WaveDisturbance};
-    pub use crate::foils::{FlapMode, FoilCoefficientModel, FoilPair, FoilSettings};
+    pub use crate::foils::{FlapMode, FoilCoefficientModel, FoilForcing, FoilPair, FoilSettings};
     pub use crate::scenario::{RunResult, Scenario, Summary};
     pub use crate::sim::{
         ClosedLoop, DormandPrince, LoopRun, PitchSetpoint, Rk4, Sample, Sampling, SimError, Simulation, Tolerances,

@@ -8,19 +8,7 @@
 //! plant applies them.
 
 use super::ControlError;
-
-/// The foils' force and moment, as known to the depth law (Eq. 3).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FoilForcing {
-    /// Net normal force f_p at this instant (N, positive down).
-    pub force: f64,
-    /// Net pitch moment m_p at this instant (N m, positive nose up).
-    pub moment: f64,
-    /// Cycle-mean force F_10 + F_20 (N): f_p without its flap-frequency harmonics.
-    pub mean_force: f64,
-    /// Cycle-mean moment M_10 + M_20 (N m).
-    pub mean_moment: f64,
-}
+use crate::foils::FoilForcing;
 
 /// What a depth law sees at one instant.
 #[derive(Clone, Copy, Debug)]

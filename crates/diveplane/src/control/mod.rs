@@ -19,7 +19,7 @@ pub use command::CommandGenerator;
 pub use dorsal_only::{DorsalOnlyController, DorsalOnlyGains, DorsalOutput, LieTerms, Switching};
 pub use feedforward::ReferenceFeedforward;
 pub use governor::{GovernorSettings, ReferenceGovernor};
-pub use law::{DepthCommand, DepthInput, DepthLaw, FoilForcing, HeldFoils, PitchLaw, PitchRequest};
+pub use law::{DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, PitchRequest};
 
 /// Why a controller or command generator could not be built or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -17,6 +17,19 @@ use crate::config::ConfigError;
 use std::f64::consts::PI;
 use std::path::Path;
 
+/// The foils' force and moment, as the depth law sees them (Eq. 3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FoilForcing {
+    /// Net normal force f_p at this instant (N, positive down).
+    pub force: f64,
+    /// Net pitch moment m_p at this instant (N m, positive nose up).
+    pub moment: f64,
+    /// Cycle-mean force F_10 + F_20 (N): f_p without its flap-frequency harmonics.
+    pub mean_force: f64,
+    /// Cycle-mean moment M_10 + M_20 (N m).
+    pub mean_moment: f64,
+}
+
 /// Force (N) and moment [N m] terms of one foil at one Strouhal number (or their St-derivatives).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FoilTerms {
@@ -429,8 +442,8 @@ impl FoilPair {
     }
 
     /// f_p, m_p and their cycle means at time `t` for Strouhal numbers `st` (Eq. 3).
-    pub fn forcing(&self, t: f64, st: [f64; 2]) -> crate::control::FoilForcing {
-        let mut out = crate::control::FoilForcing::default();
+    pub fn forcing(&self, t: f64, st: [f64; 2]) -> FoilForcing {
+        let mut out = FoilForcing::default();
         for (i, &s) in st.iter().enumerate() {
             let c = self.model.terms(i, s);
             let cos = (self.omega * t + self.phases[i]).cos();

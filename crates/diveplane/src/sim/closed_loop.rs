@@ -18,11 +18,10 @@
 use super::driver::{integrate, Divergence, Monitored, Sampling, SimError};
 use super::integrator::{OdeSystem, StepStats, Stepper};
 use crate::control::{
-    CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, FoilForcing, HeldFoils, PitchLaw,
-    ReferenceGovernor,
+    CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, ReferenceGovernor,
 };
 use crate::disturbance::{Calm, Disturbance};
-use crate::foils::FoilPair;
+use crate::foils::{FoilForcing, FoilPair};
 use crate::vehicle::{CamberActuator, Forcing, VehicleModel, STATE_NAMES};
 use nalgebra::SVector;
 

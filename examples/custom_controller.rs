@@ -37,7 +37,7 @@ impl DepthLaw for StateFeedback {
         let [z, w, q, theta] = input.x;
         let error = nalgebra::Vector4::new(z - input.reference[0], w, q, theta);
         let delta = -(self.k * error)[0];
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 

@@ -726,7 +726,7 @@ fn write_run(
     dir: &Path,
 ) -> Result<()> {
     let target = scenario.target_depth();
-    let csv = output::timeseries::to_csv(&result.samples, target)?;
+    let csv = output::timeseries::to_csv(&result.samples, scenario.closed_loop.diagnostics(), target)?;
     let csv_path = dir.join("timeseries.csv");
     output::write_atomic(&csv_path, &csv).with_context(|| csv_path.display().to_string())?;
     let json = summary_json(&result.summary, overrides)?;
@@ -734,7 +734,7 @@ fn write_run(
     output::write_atomic(&json_path, &json).with_context(|| json_path.display().to_string())?;
     if !result.cycles.is_empty() {
         let cycles_path = dir.join("cycles.csv");
-        let text = output::timeseries::cycles_csv(&result.cycles)?;
+        let text = output::timeseries::cycles_csv(&result.cycles, scenario.closed_loop.estimates())?;
         output::write_atomic(&cycles_path, &text).with_context(|| cycles_path.display().to_string())?;
     }
     let title = figure_title(scenario, overrides);
@@ -904,7 +904,7 @@ fn run_into(
         Err(failure) => {
             let target = scenario.target_depth();
             let partial = dir.join("timeseries.partial.csv");
-            let csv = output::timeseries::to_csv(&failure.partial, target)?;
+            let csv = output::timeseries::to_csv(&failure.partial, scenario.closed_loop.diagnostics(), target)?;
             output::write_atomic(&partial, &csv).with_context(|| partial.display().to_string())?;
             let stopped = failure.partial.last().map_or(0.0, |s| s.t);
             let title = format!("{} (stopped at t = {stopped:.2} s)", figure_title(scenario, overrides));
@@ -1378,7 +1378,7 @@ fn cmd_time(
     let per_run = t0.elapsed().as_secs_f64() / repeat as f64;
     let Some(r) = last else { bail!("--repeat must be at least 1") };
     if let Some(p) = timeseries {
-        let bytes = output::timeseries::to_csv(&r.samples, s.target_depth())?;
+        let bytes = output::timeseries::to_csv(&r.samples, s.closed_loop.diagnostics(), s.target_depth())?;
         output::write_atomic(p, &bytes)?;
     }
     outln!(

@@ -54,10 +54,13 @@ fn reruns_are_bit_identical() {
     let s = Scenario::load(&common::paper_scenario("fig6_waves")).unwrap();
     let (a, b) = (s.run().unwrap(), s.run().unwrap());
     let bits = |v: &[Sample]| -> Vec<u64> {
-        v.iter().flat_map(|s| [s.t, s.z, s.w, s.q, s.theta, s.delta, s.z_a, s.s].map(f64::to_bits)).collect()
+        v.iter()
+            .flat_map(|s| [s.t, s.z, s.w, s.q, s.theta, s.delta, s.z_a, s.diagnostics[0]].map(f64::to_bits))
+            .collect()
     };
     assert_eq!(bits(&a.samples), bits(&b.samples));
-    assert_eq!(to_csv(&a.samples, 1.0).unwrap(), to_csv(&b.samples, 1.0).unwrap());
+    let d = s.closed_loop.diagnostics();
+    assert_eq!(to_csv(&a.samples, d, 1.0).unwrap(), to_csv(&b.samples, d, 1.0).unwrap());
     assert_eq!(serde_json::to_vec(&a.summary).unwrap(), serde_json::to_vec(&b.summary).unwrap());
 }
 

@@ -399,3 +399,38 @@ fn the_parser_of_this_test_sees_what_it_should() {
     assert!(matches("plant.scale.<coefficient>", "plant.scale.z_w"));
     assert!(!matches("plant.scale.<coefficient>", "plant.scale"));
 }
+
+/// The first backticked cell of every table row under `## Run outputs`.
+fn output_columns_documented() -> BTreeSet<String> {
+    let text = doc();
+    let section = text.split("\n## Run outputs").nth(1).expect("docs/formats.md has a `## Run outputs` section");
+    let section = section.split("\n## ").next().unwrap();
+    section
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .map(|rest| rest.split('`').next().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn every_output_column_is_documented_and_every_documented_one_is_written() {
+    use diveplane::output::timeseries::{CYCLE_COLUMNS, LEADING, TRAILING};
+    let mut written: BTreeSet<String> =
+        LEADING.iter().chain(&TRAILING).chain(&CYCLE_COLUMNS).map(|c| c.to_string()).collect();
+    // The laws' own columns, from the laws every shipped scenario builds.
+    let scenarios = &project_files()["Scenario file"];
+    assert!(scenarios.len() > 10, "found {} scenario files", scenarios.len());
+    for (path, _) in scenarios {
+        let s = diveplane::scenario::Scenario::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let l = &s.closed_loop;
+        written.extend(l.diagnostics().iter().chain(l.estimates()).map(|d| d.name.to_string()));
+    }
+    assert!(written.contains("b_star_m_s3_per_m") && written.contains("rho_beta2_2"), "{written:?}");
+    let documented = output_columns_documented();
+    for c in &written {
+        assert!(documented.contains(c), "column `{c}` is not documented under `## Run outputs` in docs/formats.md");
+    }
+    for c in &documented {
+        assert!(written.contains(c), "docs/formats.md documents column `{c}`, which no run writes");
+    }
+}

@@ -278,7 +278,8 @@ impl NativeScenario {
         let result = py.detach(|| scenario.run()).map_err(|f| {
             SimulationError::new_err(format!("{}: the run stopped early: {}", self.path.display(), f.error))
         })?;
-        Ok(NativeRun { target: scenario.target_depth(), layout: scenario.file.figure.layout, result })
+        let diagnostics = scenario.closed_loop.diagnostics();
+        Ok(NativeRun { target: scenario.target_depth(), layout: scenario.file.figure.layout, diagnostics, result })
     }
 
     fn __repr__(&self) -> String {
@@ -309,6 +310,8 @@ struct NativeRun {
     result: RunResult,
     target: f64,
     layout: FigureLayout,
+    /// The depth law's named outputs (its own CSV columns).
+    diagnostics: &'static [diveplane::control::Diagnostic],
 }
 
 #[pymethods]
@@ -317,19 +320,21 @@ impl NativeRun {
     /// holding column after column).
     fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
         let n = self.result.samples.len();
-        let width = timeseries::COLUMNS.len();
+        let diagnostics = self.diagnostics.len();
+        let names = timeseries::columns(self.diagnostics);
+        let width = names.len();
         // Column-major, written straight into the bytes object, so that each numpy column
         // is a contiguous slice of one buffer.
         let data = PyBytes::new_with(py, n * width * 8, |bytes| {
             for (i, s) in self.result.samples.iter().enumerate() {
-                for (c, v) in timeseries::row(s, self.target).iter().enumerate() {
+                for (c, v) in timeseries::row(s, diagnostics, self.target).iter().enumerate() {
                     let at = (c * n + i) * 8;
                     bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
                 }
             }
             Ok(())
         })?;
-        Ok((timeseries::COLUMNS.to_vec(), n, data))
+        Ok((names, n, data))
     }
 
     /// `summary.json` as written by `diveplane run` (no overrides key).
@@ -339,7 +344,7 @@ impl NativeRun {
 
     /// `timeseries.csv` as `diveplane run` writes it.
     fn timeseries_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = timeseries::to_csv(&self.result.samples, self.target)
+        let bytes = timeseries::to_csv(&self.result.samples, self.diagnostics, self.target)
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         Ok(PyBytes::new(py, &bytes))
     }
@@ -503,7 +508,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("DiveplaneError", py.get_type::<DiveplaneError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
-    m.add("TIMESERIES_COLUMNS", timeseries::COLUMNS.to_vec())?;
+    // The columns every run has; a law's own outputs come between these (`Run.columns`).
+    m.add("TIMESERIES_COLUMNS", timeseries::columns(&[]))?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<NativeScenario>()?;
     m.add_class::<NativeRun>()?;

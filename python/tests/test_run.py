@@ -27,7 +27,9 @@ def test_run_equals_cli_run(repo, cli_run, name):
     # The CSV's floats are shortest round-trip text, so parsing them gives the same bits.
     table = np.loadtxt(io.BytesIO(csv), delimiter=",", skiprows=1, ndmin=2)
     header = csv.split(b"\n", 1)[0].decode().split(",")
-    assert header == list(result.columns) == list(diveplane.TIMESERIES_COLUMNS)
+    assert header == list(result.columns)
+    # The columns every run has, in order; the law's own (e.g. s_sliding) come between them.
+    assert [c for c in header if c in diveplane.TIMESERIES_COLUMNS] == list(diveplane.TIMESERIES_COLUMNS)
     for i, column in enumerate(header):
         np.testing.assert_array_equal(result[column], table[:, i], err_msg=column)
 
@@ -83,7 +85,8 @@ def test_result_arrays_and_pandas(repo):
     assert r["z_m"].dtype == np.float64 and not r["z_m"].flags.writeable
     np.testing.assert_array_equal(r["delta_mm"], r["delta_m"] * 1e3)
     df = r.to_pandas()
-    assert list(df.columns) == list(diveplane.TIMESERIES_COLUMNS)
+    assert list(df.columns) == list(r.columns)
+    assert {"s_sliding", "b_star_m_s3_per_m"} <= set(df.columns)  # the Eq. (56) law's own columns
     np.testing.assert_array_equal(df["z_m"].to_numpy(), r["z_m"])
     with pytest.raises(KeyError, match="no column 'depth'"):
         r["depth"]

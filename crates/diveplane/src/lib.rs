@@ -24,7 +24,7 @@
 //!     fn command(&self, i: &DepthInput, _rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
 //!         let e = i.x[0] - i.reference[0];
 //!         let e_dot = -3.6 * i.x[3].sin() + i.x[1] * i.x[3].cos() - i.reference[1];
-//!         Ok(DepthCommand { delta: -(0.02 * e + 0.01 * e_dot), s: f64::NAN, output: i.x[0], b_star: f64::NAN })
+//!         Ok(DepthCommand::new(-(0.02 * e + 0.01 * e_dot), i.x[0]))
 //!     }
 //! }
 //!

@@ -81,7 +81,7 @@ impl diveplane::control::DepthLaw for HeldFins {
         input: &diveplane::control::DepthInput,
         _rates: &mut [f64],
     ) -> Result<diveplane::control::DepthCommand, diveplane::control::ControlError> {
-        Ok(diveplane::control::DepthCommand { delta: 0.0, s: 0.0, output: input.x[0], b_star: 0.0 })
+        Ok(diveplane::control::DepthCommand::new(0.0, input.x[0]))
     }
 }
 

@@ -7,7 +7,7 @@
 //! predictor of Eq. (32), and (3) leaves the tip travel A_i(k+1) = U St_i(k) / f (Eq. 38)
 //! to the foil pair, which clips St and A to their limits.
 
-use super::law::{PitchLaw, PitchRequest};
+use super::law::{Diagnostic, PitchLaw, PitchRequest};
 use super::pitch_model::Predictor;
 use super::ControlError;
 
@@ -137,10 +137,26 @@ impl PitchLaw for AdaptivePredictive {
     fn applied(&mut self, st_deviation: [f64; 2]) {
         self.commit(st_deviation);
     }
-    fn estimate(&self) -> Option<[f64; 9]> {
-        Some(self.rho)
+    fn estimates(&self) -> &'static [Diagnostic] {
+        &RHO
+    }
+    fn estimate_values(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.rho);
     }
 }
+
+/// The components of rho^ (Eq. 36-37), in [`AdaptivePredictive::estimate`] order.
+const RHO: [Diagnostic; 9] = [
+    Diagnostic { name: "rho_v0", meaning: "v_0, theta~(k) coefficient" },
+    Diagnostic { name: "rho_v1", meaning: "v_1, theta~(k-1) coefficient" },
+    Diagnostic { name: "rho_v2", meaning: "v_2, theta~(k-2) coefficient" },
+    Diagnostic { name: "rho_beta0_1", meaning: "beta_0 of foil 1 (St~(k))" },
+    Diagnostic { name: "rho_beta0_2", meaning: "beta_0 of foil 2 (St~(k))" },
+    Diagnostic { name: "rho_beta1_1", meaning: "beta_1 of foil 1 (St~(k-1))" },
+    Diagnostic { name: "rho_beta1_2", meaning: "beta_1 of foil 2 (St~(k-1))" },
+    Diagnostic { name: "rho_beta2_1", meaning: "beta_2 of foil 1 (St~(k-2))" },
+    Diagnostic { name: "rho_beta2_2", meaning: "beta_2 of foil 2 (St~(k-2))" },
+];
 
 #[cfg(test)]
 mod tests {

@@ -13,7 +13,7 @@
 //! estimates can be projected onto a box (anti-windup). The flap-aware option feeds
 //! forward only the cycle-mean foil force of Eq. (3).
 
-use super::law::{DepthCommand, DepthInput, DepthLaw};
+use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, SLIDING_VARIABLE};
 use super::ControlError;
 use crate::vehicle::{Forcing, VehicleModel};
 
@@ -167,6 +167,13 @@ impl DepthLaw for AdaptiveSliding {
     fn initial_aux(&self, aux: &mut [f64]) {
         aux.copy_from_slice(&self.initial);
     }
+    fn adapted(&self) -> &'static [usize] {
+        // F^_d1, F^_d2: the adapted disturbance estimates the run reports.
+        &[3, 4]
+    }
+    fn diagnostics(&self) -> &'static [Diagnostic] {
+        &[SLIDING_VARIABLE]
+    }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
         let est: [f64; ESTIMATES] = std::array::from_fn(|i| input.aux[i]);
         let foil = match self.gains.foil_feedforward {
@@ -180,6 +187,6 @@ impl DepthLaw for AdaptiveSliding {
             let at_bound = self.gains.estimate_max.is_some_and(|m| est[i].abs() >= m[i] && est[i] * rate > 0.0);
             aux_rates[i] = if hold || at_bound { 0.0 } else { *rate };
         }
-        Ok(DepthCommand { delta: out.delta, s: out.s, output: input.x[0], b_star: f64::NAN })
+        Ok(DepthCommand::new(out.delta, input.x[0]).with_diagnostics(&[out.s]))
     }
 }

@@ -16,7 +16,7 @@
 //! ([`DorsalOnlyController::lie_terms_dual`]) are kept as the reference the tests compare
 //! against. The surface is Eq. (52) and the law Eq. (56).
 
-use super::law::{DepthCommand, DepthInput, DepthLaw};
+use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, SLIDING_VARIABLE};
 use super::ControlError;
 use crate::analysis::LinearAnalysis;
 use crate::math::dual::{seed, Dual2, Scalar};
@@ -360,6 +360,12 @@ impl DepthLaw for DorsalOnlyController {
     fn aux_names(&self) -> &'static [&'static str] {
         &["int_xi1"]
     }
+    fn diagnostics(&self) -> &'static [Diagnostic] {
+        &[
+            SLIDING_VARIABLE,
+            Diagnostic { name: "b_star_m_s3_per_m", meaning: "b*(x) of Eq. (50), m/s³ per m of camber" },
+        ]
+    }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
         let out = self.camber(&input.x, input.aux[0], &input.reference)?;
         let rate = out.lie.xi[0] - input.reference[0];
@@ -367,6 +373,6 @@ impl DepthLaw for DorsalOnlyController {
         // camber is past its limit and integrating would push it further out.
         let pushes_out = out.delta.abs() > input.camber_max && out.delta * rate / out.lie.b_star < 0.0;
         aux_rates[0] = if self.gains.anti_windup && pushes_out { 0.0 } else { rate };
-        Ok(DepthCommand { delta: out.delta, s: out.s, output: out.lie.xi[0], b_star: out.lie.b_star })
+        Ok(DepthCommand::new(out.delta, out.lie.xi[0]).with_diagnostics(&[out.s, out.lie.b_star]))
     }
 }

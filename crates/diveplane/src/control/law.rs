@@ -3,12 +3,34 @@
 //! discrete pitch law on the foils' Strouhal numbers, run once per flap cycle (Eq. 35).
 //!
 //! Each trait has one required method, a name, and a description of the law's own
-//! state, in the spirit of argmin's `Solver`. A law never owns the actuators: it sees
+//! state, in the spirit of argmin's `Solver`. A law also names its own outputs
+//! ([`Diagnostic`]: Eq. 13's and Eq. 56's sliding variable S, Eq. 50's b*(x), Eq. 37's
+//! estimate rho^) and says which of its states are adapted estimates, so outputs carry
+//! exactly the columns a law has. A law never owns the actuators: it sees
 //! their limits, so it can stop integrating while they saturate (anti-windup), but the
 //! plant applies them.
 
 use super::ControlError;
 use crate::foils::FoilForcing;
+
+/// The most diagnostics a depth law reports: their values ride in [`DepthCommand`], so the
+/// right-hand side allocates nothing.
+pub const MAX_DIAGNOSTICS: usize = 4;
+
+/// The most estimate components a pitch law logs per flap cycle.
+pub const MAX_ESTIMATES: usize = 9;
+
+/// A named output of a law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// Its name with a unit suffix, as written as a CSV column (e.g. `b_star_m_s3_per_m`).
+    pub name: &'static str,
+    /// What it is, in a few words.
+    pub meaning: &'static str,
+}
+
+/// The sliding variable S of Eq. (13) and Eq. (56) (the law's own units).
+pub const SLIDING_VARIABLE: Diagnostic = Diagnostic { name: "s_sliding", meaning: "the sliding variable S" };
 
 /// What a depth law sees at one instant.
 #[derive(Clone, Copy, Debug)]
@@ -32,12 +54,22 @@ pub struct DepthInput<'a> {
 pub struct DepthCommand {
     /// Camber the law asks for (m), before the actuator's limits.
     pub delta: f64,
-    /// The law's sliding variable (its own units), NaN when it has none.
-    pub s: f64,
     /// The output the law controls (m): z_a = C~x for Eq. (56), z for Eq. (13).
     pub output: f64,
-    /// b*(x) of Eq. (50) (m/s³ per m of camber), NaN when the law does not use it.
-    pub b_star: f64,
+    /// The values of [`DepthLaw::diagnostics`], in that order; the rest are zero.
+    pub diagnostics: [f64; MAX_DIAGNOSTICS],
+}
+
+impl DepthCommand {
+    /// Camber `delta` (m) for controlled output `output` (m), without diagnostics.
+    pub fn new(delta: f64, output: f64) -> Self {
+        Self { delta, output, diagnostics: [0.0; MAX_DIAGNOSTICS] }
+    }
+    /// With the values of [`DepthLaw::diagnostics`] (at most [`MAX_DIAGNOSTICS`]).
+    pub fn with_diagnostics(mut self, values: &[f64]) -> Self {
+        self.diagnostics[..values.len()].copy_from_slice(values);
+        self
+    }
 }
 
 /// A continuous depth law on the dorsal camber.
@@ -51,6 +83,16 @@ pub trait DepthLaw {
     /// Their values at t = 0 (zeros unless the law says otherwise).
     fn initial_aux(&self, aux: &mut [f64]) {
         aux.fill(0.0);
+    }
+    /// Which of those states (indices into [`DepthLaw::aux_names`]) are adapted
+    /// estimates, whose largest magnitude a run reports.
+    fn adapted(&self) -> &'static [usize] {
+        &[]
+    }
+    /// The law's own outputs (at most [`MAX_DIAGNOSTICS`]), whose values each
+    /// [`DepthCommand`] carries in this order.
+    fn diagnostics(&self) -> &'static [Diagnostic] {
+        &[]
     }
     /// The camber command, and the time derivatives of the law's states in `aux_rates`.
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError>;
@@ -77,10 +119,13 @@ pub trait PitchLaw {
     fn cycle(&mut self, theta_err: f64) -> PitchRequest;
     /// The St~(k) actually applied after the foils' limits (for the law's history).
     fn applied(&mut self, _st_deviation: [f64; 2]) {}
-    /// The law's parameter estimate, logged per cycle (at most nine values).
-    fn estimate(&self) -> Option<[f64; 9]> {
-        None
+    /// The components of the law's parameter estimate (at most [`MAX_ESTIMATES`]), logged
+    /// per cycle in this order.
+    fn estimates(&self) -> &'static [Diagnostic] {
+        &[]
     }
+    /// The estimate's values in [`PitchLaw::estimates`] order, into `out` (that long).
+    fn estimate_values(&self, _out: &mut [f64]) {}
 }
 
 /// Both foils held at St*: the caudal fins give their mean force and no control.

@@ -329,7 +329,7 @@ impl DepthLaw for LqiDepth {
         let pushes_out = delta.abs() > input.camber_max && (-k[4] * e) * delta > 0.0;
         let held = (self.weights.anti_windup && pushes_out) || super::pid::clamped(integral, e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 

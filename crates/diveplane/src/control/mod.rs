@@ -19,7 +19,10 @@ pub use command::CommandGenerator;
 pub use dorsal_only::{DorsalOnlyController, DorsalOnlyGains, DorsalOutput, LieTerms, Switching};
 pub use feedforward::ReferenceFeedforward;
 pub use governor::{GovernorSettings, ReferenceGovernor};
-pub use law::{DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, PitchRequest};
+pub use law::{
+    DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw, PitchRequest, MAX_DIAGNOSTICS, MAX_ESTIMATES,
+    SLIDING_VARIABLE,
+};
 
 /// Why a controller or command generator could not be built or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -248,7 +248,7 @@ impl DepthLaw for DepthPid {
         let held = (g.anti_windup && pushes_out) || clamped(integral, e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
         aux_rates[1] = e_rate;
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 
@@ -377,7 +377,7 @@ impl DepthLaw for CascadedPid {
         let camber_out = delta.abs() > input.camber_max && (g.kpt * g.kiz * e) * delta > 0.0;
         let held = (g.anti_windup && (set_point_out || camber_out)) || clamped(input.aux[0], e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 

@@ -1,10 +1,13 @@
-//! `timeseries.csv`: one row per output sample, columns named with their units.
+//! `timeseries.csv`: one row per output sample, columns named with their units, the depth
+//! law's own outputs (e.g. S and b*(x) of Eq. 50 and 56) named by the law; `cycles.csv`:
+//! one row per flap cycle, with the pitch law's estimate (rho^ of Eq. 37) named by the law.
 
+use crate::control::{Diagnostic, MAX_DIAGNOSTICS};
 use crate::sim::CycleLog;
 use crate::sim::Sample;
 
-/// Column headers, in order.
-pub const COLUMNS: [&str; 29] = [
+/// The columns before the depth law's diagnostics, in order.
+pub const LEADING: [&str; 15] = [
     "t_s",
     "z_m",
     "w_m_s",
@@ -20,8 +23,10 @@ pub const COLUMNS: [&str; 29] = [
     "y_cmd_m",
     "xi1_err_m",
     "z_err_m",
-    "s_sliding",
-    "b_star_m_s3_per_m",
+];
+
+/// The columns after the depth law's diagnostics, in order.
+pub const TRAILING: [&str; 12] = [
     "f_d_n",
     "m_d_nm",
     "zdot_f_m_s",
@@ -36,10 +41,16 @@ pub const COLUMNS: [&str; 29] = [
     "theta_err_rad",
 ];
 
-/// One sample's values in [`COLUMNS`] order, as `timeseries.csv` holds them (`target` is
-/// the target depth, for `depth_err_to_target_m`).
-pub fn row(s: &Sample, target: f64) -> [f64; 29] {
-    [
+/// The column headers of a run whose depth law reports `diagnostics`: [`LEADING`], one
+/// column per diagnostic (named by it), [`TRAILING`].
+pub fn columns(diagnostics: &[Diagnostic]) -> Vec<&'static str> {
+    LEADING.iter().copied().chain(diagnostics.iter().map(|d| d.name)).chain(TRAILING).collect()
+}
+
+/// One sample's values in [`columns`] order, as `timeseries.csv` holds them, for a law with
+/// `diagnostics` named outputs (`target` is the target depth, for `depth_err_to_target_m`).
+pub fn row(s: &Sample, diagnostics: usize, target: f64) -> Vec<f64> {
+    let leading = [
         s.t,
         s.z,
         s.w,
@@ -55,8 +66,8 @@ pub fn row(s: &Sample, target: f64) -> [f64; 29] {
         s.y_cmd,
         s.z_a - s.y_r,
         s.z - s.y_r,
-        s.s,
-        s.b_star,
+    ];
+    let trailing = [
         s.f_d,
         s.m_d,
         s.zdot_f,
@@ -69,7 +80,9 @@ pub fn row(s: &Sample, target: f64) -> [f64; 29] {
         s.tip[1],
         s.theta_star,
         s.theta - s.theta_star,
-    ]
+    ];
+    let n = diagnostics.min(MAX_DIAGNOSTICS);
+    leading.into_iter().chain(s.diagnostics[..n].iter().copied()).chain(trailing).collect()
 }
 
 /// A float in its shortest round-trip form, in exponent notation when that is shorter
@@ -84,32 +97,32 @@ pub fn shortest(v: f64) -> String {
     }
 }
 
-/// The CSV text of a run (shortest round-trip float formatting, so it is reproducible).
-pub fn to_csv(samples: &[Sample], target_depth: f64) -> Result<Vec<u8>, csv::Error> {
+/// The CSV text of a run whose depth law reports `diagnostics` (shortest round-trip float
+/// formatting, so it is reproducible).
+pub fn to_csv(samples: &[Sample], diagnostics: &[Diagnostic], target_depth: f64) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::with_capacity(samples.len() * 200));
-    w.write_record(COLUMNS)?;
-    let mut fields: Vec<String> = Vec::with_capacity(COLUMNS.len());
+    let header = columns(diagnostics);
+    w.write_record(&header)?;
+    let mut fields: Vec<String> = Vec::with_capacity(header.len());
     for s in samples {
         fields.clear();
-        fields.extend(row(s, target_depth).iter().map(|v| shortest(*v)));
+        fields.extend(row(s, diagnostics.len(), target_depth).iter().map(|v| shortest(*v)));
         w.write_record(&fields)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
 }
 
-/// `cycles.csv`: one row per flap cycle with the foil commands, the estimate rho^ and the
-/// one-step prediction error (empty when k = 0).
-pub fn cycles_csv(cycles: &[CycleLog]) -> Result<Vec<u8>, csv::Error> {
+/// The columns of `cycles.csv` before the pitch law's estimate, in order.
+pub const CYCLE_COLUMNS: [&str; 9] =
+    ["k", "t_s", "theta_err_rad", "st1_1", "st2_1", "a1_m", "a2_m", "clipped", "prediction_error_rad"];
+
+/// `cycles.csv`: one row per flap cycle with the foil commands, the one-step prediction
+/// error (empty when k = 0) and the pitch law's `estimates` (one column each, named by it).
+pub fn cycles_csv(cycles: &[CycleLog], estimates: &[Diagnostic]) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header =
-        vec!["k", "t_s", "theta_err_rad", "st1_1", "st2_1", "a1_m", "a2_m", "clipped", "prediction_error_rad"]
-            .into_iter()
-            .map(String::from)
-            .collect::<Vec<_>>();
-    header.extend(
-        ["v0", "v1", "v2", "beta0_1", "beta0_2", "beta1_1", "beta1_2", "beta2_1", "beta2_2"]
-            .map(|n| format!("rho_{n}")),
-    );
+    let mut header = CYCLE_COLUMNS.map(String::from).to_vec();
+    let n = estimates.len().min(crate::control::MAX_ESTIMATES);
+    header.extend(estimates[..n].iter().map(|d| d.name.to_string()));
     w.write_record(&header)?;
     for c in cycles {
         let mut rec = vec![
@@ -123,7 +136,7 @@ pub fn cycles_csv(cycles: &[CycleLog]) -> Result<Vec<u8>, csv::Error> {
             u8::from(c.clipped).to_string(),
             c.prediction_error.map(shortest).unwrap_or_default(),
         ];
-        rec.extend(c.estimate.iter().map(|v| shortest(*v)));
+        rec.extend(c.estimate[..n].iter().map(|v| shortest(*v)));
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))

@@ -4,8 +4,8 @@
 use crate::control::lqr::LqiDepth;
 use crate::control::pid::{CascadedPid, DepthPid};
 use crate::control::{
-    AdaptivePredictive, AdaptiveSliding, ControlError, DepthCommand, DepthInput, DepthLaw, DorsalOnlyController,
-    HeldFoils, PitchLaw, PitchRequest,
+    AdaptivePredictive, AdaptiveSliding, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic,
+    DorsalOnlyController, HeldFoils, PitchLaw, PitchRequest,
 };
 
 /// A depth law named by a scenario.
@@ -45,6 +45,12 @@ impl DepthLaw for ScenarioDepthLaw {
     }
     fn initial_aux(&self, aux: &mut [f64]) {
         each_law!(self, l => l.initial_aux(aux))
+    }
+    fn adapted(&self) -> &'static [usize] {
+        each_law!(self, l => l.adapted())
+    }
+    fn diagnostics(&self) -> &'static [Diagnostic] {
+        each_law!(self, l => l.diagnostics())
     }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
         each_law!(self, l => l.command(input, aux_rates))
@@ -86,10 +92,16 @@ impl PitchLaw for ScenarioPitchLaw {
             Self::AdaptivePredictive(l) => l.applied(st_deviation),
         }
     }
-    fn estimate(&self) -> Option<[f64; 9]> {
+    fn estimates(&self) -> &'static [Diagnostic] {
         match self {
-            Self::Held(l) => l.estimate(),
-            Self::AdaptivePredictive(l) => PitchLaw::estimate(l),
+            Self::Held(l) => l.estimates(),
+            Self::AdaptivePredictive(l) => l.estimates(),
+        }
+    }
+    fn estimate_values(&self, out: &mut [f64]) {
+        match self {
+            Self::Held(l) => l.estimate_values(out),
+            Self::AdaptivePredictive(l) => l.estimate_values(out),
         }
     }
 }

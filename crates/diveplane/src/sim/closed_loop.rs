@@ -18,7 +18,8 @@
 use super::driver::{integrate, Divergence, Monitored, Sampling, SimError};
 use super::integrator::{OdeSystem, StepStats, Stepper};
 use crate::control::{
-    CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, ReferenceGovernor,
+    CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw,
+    ReferenceGovernor, MAX_DIAGNOSTICS, MAX_ESTIMATES,
 };
 use crate::disturbance::{Calm, Disturbance};
 use crate::foils::{FoilForcing, FoilPair};
@@ -59,10 +60,8 @@ pub struct Sample {
     pub delta_cmd: f64,
     /// Whether the camber actuator was at a limit.
     pub camber_at_limit: bool,
-    /// The law's sliding variable S.
-    pub s: f64,
-    /// b*(x) (m/s³ per m of camber); NaN for laws that do not use it.
-    pub b_star: f64,
+    /// The depth law's own outputs, in [`DepthLaw::diagnostics`] order (zeros beyond).
+    pub diagnostics: [f64; MAX_DIAGNOSTICS],
     /// Wave heave force f_d (N).
     pub f_d: f64,
     /// Wave pitch moment m_d (N m).
@@ -120,8 +119,9 @@ pub struct CycleLog {
     pub clipped: bool,
     /// A-priori one-step prediction error (rad), from k = 1.
     pub prediction_error: Option<f64>,
-    /// The pitch law's estimate after the update (zeros if it has none).
-    pub estimate: [f64; 9],
+    /// The pitch law's estimate after the update, in [`PitchLaw::estimates`] order (zeros
+    /// beyond).
+    pub estimate: [f64; MAX_ESTIMATES],
 }
 
 /// The discrete state the flap-cycle events update.
@@ -159,8 +159,8 @@ pub struct LoopRun {
     pub cycles: Vec<CycleLog>,
     /// Cycles on which a foil limit clipped the request.
     pub clip_count: usize,
-    /// Largest |estimate| of any adapted parameter (law states named `*_hat`, and the
-    /// pitch law's estimate); 0 when there is none.
+    /// Largest |estimate| of any adapted parameter (the depth law's [`DepthLaw::adapted`]
+    /// states, and the pitch law's estimate); 0 when there is none.
     pub estimate_max_abs: f64,
     /// Counters, or why the run stopped.
     pub outcome: Result<StepStats, SimError>,
@@ -205,6 +205,20 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let aux = self.depth.aux_names();
         let reference = self.command.model_states();
         let len = 4 + act + aux.len() + reference;
+        if self.depth.diagnostics().len() > MAX_DIAGNOSTICS {
+            return Err(ControlError::BadGain {
+                name: "law diagnostics",
+                requirement: "at most 4 per depth law",
+                value: self.depth.diagnostics().len() as f64,
+            });
+        }
+        if self.depth.adapted().iter().any(|&i| i >= aux.len()) {
+            return Err(ControlError::BadGain {
+                name: "law adapted states",
+                requirement: "indices of the law's own states",
+                value: aux.len() as f64,
+            });
+        }
         if len > MAX_STATES {
             return Err(ControlError::BadGain {
                 name: "law states",
@@ -356,6 +370,16 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     pub fn state_names(&self) -> &[&'static str] {
         &self.names[..self.len]
     }
+    /// The depth law's named outputs: the columns its samples' `diagnostics` fill.
+    pub fn diagnostics(&self) -> &'static [Diagnostic] {
+        self.depth.diagnostics()
+    }
+    /// The pitch law's estimate components, as its cycle log holds them (at most
+    /// [`MAX_ESTIMATES`]; none without foils).
+    pub fn estimates(&self) -> &'static [Diagnostic] {
+        let all = if self.foils.is_some() { self.pitch.estimates() } else { &[] };
+        &all[..all.len().min(MAX_ESTIMATES)]
+    }
     /// The reference governor, if any.
     pub fn governor(&self) -> Option<&ReferenceGovernor> {
         self.governor.as_ref()
@@ -442,8 +466,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             delta: ev.applied,
             delta_cmd: ev.command.delta,
             camber_at_limit: self.camber.at_limit(ev.applied, ev.command.delta),
-            s: ev.command.s,
-            b_star: ev.command.b_star,
+            diagnostics: ev.command.diagnostics,
             f_d: ev.disturbance.heave,
             m_d: ev.disturbance.pitch,
             zdot_f: ev.disturbance.zdot_fluid,
@@ -463,7 +486,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     {
         let x0 = self.initial_state(initial);
         let off = self.offset();
-        let estimates: Vec<usize> = (off..self.len).filter(|&i| self.names[i].ends_with("_hat")).collect();
+        let estimates: Vec<usize> = self.depth.adapted().iter().map(|&i| off + i).collect();
         let mut samples = Vec::with_capacity(sampling.count());
         let mut estimates_max = 0.0f64;
         let (sys, outcome) = integrate(self.clone(), stepper, x0, sampling, |sys, t, x| {
@@ -549,6 +572,9 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let st = limited.map(|(s, _, _)| s);
         let clipped = limited.iter().any(|l| l.2);
         self.pitch.applied([st[0] - st_star, st[1] - st_star]);
+        let mut estimate = [0.0; MAX_ESTIMATES];
+        let n = self.pitch.estimates().len().min(MAX_ESTIMATES);
+        self.pitch.estimate_values(&mut estimate[..n]);
         self.cycles.clip_count += usize::from(clipped);
         self.cycles.st = st;
         self.cycles.log.push(CycleLog {
@@ -559,7 +585,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             tip: st.map(|s| foils.tip_travel(s)),
             clipped,
             prediction_error: req.prediction_error,
-            estimate: self.pitch.estimate().unwrap_or([0.0; 9]),
+            estimate,
         });
         self.cycles.next += 1;
     }

@@ -46,7 +46,7 @@ pub fn command(
     let per_run = t0.elapsed().as_secs_f64() / repeat as f64;
     let Some(r) = last else { bail!("--repeat must be at least 1") };
     if let Some(p) = timeseries {
-        let bytes = output::timeseries::to_csv(&r.samples, s.target_depth())?;
+        let bytes = output::timeseries::to_csv(&r.samples, s.closed_loop.diagnostics(), s.target_depth())?;
         output::write_atomic(p, &bytes)?;
     }
     outln!(

@@ -24,7 +24,7 @@
 //!     fn command(&self, i: &DepthInput, _rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
 //!         let e = i.x[0] - i.reference[0];
 //!         let e_dot = -3.6 * i.x[3].sin() + i.x[1] * i.x[3].cos() - i.reference[1];
-//!         Ok(DepthCommand { delta: -(0.02 * e + 0.01 * e_dot), s: f64::NAN, output: i.x[0], b_star: f64::NAN })
+//!         Ok(DepthCommand::new(-(0.02 * e + 0.01 * e_dot), i.x[0]))
 //!     }
 //! }
 //!
@@ -32,8 +32,7 @@
 //! let plant = VehicleModel::new(&vehicle);
 //! let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
 //! let closed = ClosedLoop::new(plant, DepthPd, command).unwrap();
-//! // 4 plant states and the 4 of the fourth-order command model.
-//! let run = closed.run::<_, 8>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 2.0, dt: 0.1 });
+//! let run = closed.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 2.0, dt: 0.1 });
 //! assert_eq!(run.samples.len(), 21);
 //! ```
 #![warn(missing_docs)]
@@ -58,10 +57,10 @@ pub mod prelude {
     pub use crate::analysis::{analyze, LinearAnalysis};
     pub use crate::control::{
         AdaptivePredictive, AdaptiveSliding, CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw,
-        DorsalOnlyController, DorsalOnlyGains, FoilForcing, HeldFoils, PitchLaw, PitchRequest, Switching,
+        DorsalOnlyController, DorsalOnlyGains, HeldFoils, PitchLaw, PitchRequest, Switching,
     };
     pub use crate::disturbance::{Calm, Disturbance, RegularWave, WaveDisturbance};
-    pub use crate::foils::{FlapMode, FoilCoefficientModel, FoilPair, FoilSettings};
+    pub use crate::foils::{FlapMode, FoilCoefficientModel, FoilForcing, FoilPair, FoilSettings};
     pub use crate::scenario::{RunResult, Scenario, Summary};
     pub use crate::sim::{
         ClosedLoop, DormandPrince, LoopRun, PitchSetpoint, Rk4, Sample, Sampling, SimError, Simulation, Tolerances,

@@ -344,7 +344,7 @@ impl DepthLaw for LqiDepth {
         let pushes_out = delta.abs() > input.camber_max && (-k[4] * e) * delta > 0.0;
         let held = (self.weights.anti_windup && pushes_out) || super::pid::clamped(integral, e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 
@@ -451,7 +451,7 @@ mod tests {
         let analysis = analyze(&plant).unwrap();
         let law = LqiDepth::new(&analysis, LqiSettings::default()).unwrap();
         let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
-        let run = ClosedLoop::new(plant, law, command).unwrap().run::<_, 9>(
+        let run = ClosedLoop::new(plant, law, command).unwrap().run(
             Rk4::new(1e-3),
             [0.0; 4],
             Sampling { t_end: 60.0, dt: 0.05 },

@@ -20,7 +20,10 @@ pub use command::CommandGenerator;
 pub use dorsal_only::{DorsalOnlyController, DorsalOnlyGains, DorsalOutput, LieTerms, Switching};
 pub use feedforward::{FeedforwardMode, ReferenceFeedforward};
 pub use governor::{GovernorSettings, ReferenceGovernor};
-pub use law::{DepthCommand, DepthInput, DepthLaw, FoilForcing, HeldFoils, PitchLaw, PitchRequest};
+pub use law::{
+    DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw, PitchRequest, MAX_DIAGNOSTICS, MAX_ESTIMATES,
+    SLIDING_VARIABLE,
+};
 
 /// Why a controller or command generator could not be built or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -46,6 +49,12 @@ pub enum ControlError {
     #[error("the design model does not admit this law: {reason}")]
     Design {
         /// Why.
+        reason: String,
+    },
+    /// A depth law whose declarations do not fit the loop (a programming error in the law).
+    #[error("{reason}")]
+    LawInterface {
+        /// What does not fit.
         reason: String,
     },
     /// A depth law with more continuous states than the loop holds.

@@ -249,7 +249,7 @@ impl DepthLaw for DepthPid {
         let held = (g.anti_windup && pushes_out) || clamped(integral, e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
         aux_rates[1] = e_rate;
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 
@@ -372,7 +372,7 @@ impl DepthLaw for CascadedPid {
         let camber_out = delta.abs() > input.camber_max && (g.kpt * g.kiz * e) * delta > 0.0;
         let held = (g.anti_windup && (set_point_out || camber_out)) || clamped(input.aux[0], e, self.integral_max);
         aux_rates[0] = if held { 0.0 } else { e };
-        Ok(DepthCommand { delta, s: f64::NAN, output: z, b_star: f64::NAN })
+        Ok(DepthCommand::new(delta, z))
     }
 }
 
@@ -500,7 +500,7 @@ mod tests {
         let plant = paper();
         let analysis = analyze(&plant).unwrap();
         let law = DepthPid::tuned(&analysis, DEFAULT_BANDWIDTH).unwrap();
-        let run = ClosedLoop::new(plant, law, command()).unwrap().run::<_, 10>(
+        let run = ClosedLoop::new(plant, law, command()).unwrap().run(
             Rk4::new(1e-3),
             [0.0; 4],
             Sampling { t_end: 60.0, dt: 0.05 },
@@ -514,10 +514,10 @@ mod tests {
         let analysis = analyze(&plant).unwrap();
         let law = CascadedPid::tuned(&analysis, DEFAULT_BANDWIDTH, 0.35).unwrap();
         let closed = ClosedLoop::new(plant, law, command()).unwrap();
-        let run = closed.run::<_, 9>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
+        let run = closed.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
         settles_at_one_metre(&run, 45.0);
         let limited = closed.with_camber_actuator(CamberActuator::new(Some(0.04), None, None).unwrap()).unwrap();
-        let run = limited.run::<_, 9>(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
+        let run = limited.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 60.0, dt: 0.05 });
         settles_at_one_metre(&run, 45.0);
     }
 

@@ -41,6 +41,7 @@
 //! `sin_cos` per component.
 
 use super::{Disturbance, DisturbanceKind, Formulation};
+use crate::math::rng::SplitMix64;
 use crate::param::{check, ParamError};
 use serde::{Deserialize, Serialize};
 use crate::vehicle::{FlowKinematics, Forcing};
@@ -214,14 +215,6 @@ struct Component {
     pitch_rate: f64,
 }
 
-/// The i-th output (from 0) of SplitMix64 seeded with `seed` (Steele, Lea & Flood, 2014).
-pub fn splitmix64(seed: u64, i: u64) -> u64 {
-    let mut z = seed.wrapping_add(i.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// The JONSWAP spectral density S(omega) (m² s/rad) of the module doc.
 pub fn jonswap(omega: f64, hs_m: f64, tp_s: f64, gamma: f64) -> f64 {
     if !(omega > 0.0) {
@@ -321,7 +314,7 @@ impl IrregularSea {
                     .map(|i| {
                         let omega = lo + (i as f64 + 0.5) * dw;
                         let a = (2.0 * jonswap(omega, sea.hs_m, sea.tp_s, sea.gamma) * dw).sqrt();
-                        let bits = splitmix64(sea.seed, i as u64) >> 11;
+                        let bits = SplitMix64::nth(sea.seed, i as u64) >> 11;
                         (omega, a, 2.0 * PI * (bits as f64 / (1u64 << 53) as f64))
                     })
                     .collect();

@@ -3,7 +3,7 @@
 //! own hundreds of operations), and the two pitch laws of the combined controller.
 
 use crate::control::{
-    AdaptivePredictive, ControlError, DepthCommand, DepthInput, DepthLaw, HeldFoils, PitchLaw, PitchRequest,
+    AdaptivePredictive, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw, PitchRequest,
 };
 use std::any::Any;
 use std::fmt::Debug;
@@ -59,6 +59,12 @@ impl DepthLaw for ScenarioDepthLaw {
     fn initial_aux(&self, aux: &mut [f64]) {
         self.0.initial_aux(aux)
     }
+    fn adapted(&self) -> &'static [usize] {
+        self.0.adapted()
+    }
+    fn diagnostics(&self) -> &'static [Diagnostic] {
+        self.0.diagnostics()
+    }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
         self.0.command(input, aux_rates)
     }
@@ -99,10 +105,16 @@ impl PitchLaw for ScenarioPitchLaw {
             Self::AdaptivePredictive(l) => l.applied(st_deviation),
         }
     }
-    fn estimate(&self) -> Option<[f64; 9]> {
+    fn estimates(&self) -> &'static [Diagnostic] {
         match self {
-            Self::Held(l) => l.estimate(),
-            Self::AdaptivePredictive(l) => PitchLaw::estimate(l),
+            Self::Held(l) => l.estimates(),
+            Self::AdaptivePredictive(l) => l.estimates(),
+        }
+    }
+    fn estimate_values(&self, out: &mut [f64]) {
+        match self {
+            Self::Held(l) => l.estimate_values(out),
+            Self::AdaptivePredictive(l) => l.estimate_values(out),
         }
     }
 }

@@ -40,7 +40,7 @@ pub(crate) struct Condition {
 impl Condition {
     /// The sea seeds this condition runs with: every seed for a random sea, none (one run)
     /// for calm water, a `[waves]` wave or a regular train, which have no random phases.
-    pub fn seeds(&self, seeds: &[u64]) -> Vec<Option<u64>> {
+    pub(crate) fn seeds(&self, seeds: &[u64]) -> Vec<Option<u64>> {
         let random = self.sea.as_ref().is_some_and(|s| s.get("spectrum").and_then(|k| k.as_str()) != Some("regular"));
         if random {
             seeds.iter().map(|&s| Some(s)).collect()
@@ -92,7 +92,7 @@ pub(crate) fn in_parallel<T: Sync, R: Send>(jobs: &[T], threads: usize, f: impl 
 }
 
 /// One cell: a law in a condition on a plant, over seeds.
-pub struct Cell {
+pub(crate) struct Cell {
     /// The law's scenario name.
     pub law: String,
     /// Whether this is the law after `diveplane tune` (the spec's `tuned` list).
@@ -111,7 +111,7 @@ pub struct Cell {
 
 /// Reads the spec, runs every cell on `threads` threads, and returns the cells in the
 /// spec's order (law, condition, plant).
-pub fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
+pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
     let spec: Spec = load_toml(spec_path)?;
     let mut jobs = Vec::new();
     let laws = spec.laws.iter().map(|l| (l, false)).chain(spec.tuned.iter().map(|l| (l, true)));
@@ -163,7 +163,7 @@ pub fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
 }
 
 /// The header lines (`# ...`) of each tuned law's file, by law name, in the spec's order.
-pub fn tuned_headers(spec_path: &Path) -> Result<Vec<(String, Vec<String>)>> {
+pub(crate) fn tuned_headers(spec_path: &Path) -> Result<Vec<(String, Vec<String>)>> {
     let spec: Spec = load_toml(spec_path)?;
     let mut out = Vec::new();
     for law in &spec.tuned {
@@ -179,7 +179,7 @@ pub fn tuned_headers(spec_path: &Path) -> Result<Vec<(String, Vec<String>)>> {
 
 /// RMS of the applied camber over a run's samples (m): the camber effort of the tuning
 /// objective and of the report.
-pub fn camber_rms(samples: &[diveplane::sim::Sample]) -> f64 {
+pub(crate) fn camber_rms(samples: &[diveplane::sim::Sample]) -> f64 {
     if samples.is_empty() {
         return 0.0;
     }
@@ -187,12 +187,12 @@ pub fn camber_rms(samples: &[diveplane::sim::Sample]) -> f64 {
 }
 
 /// (median, min, max) of `f` over the cell's runs.
-pub fn spread(cell: &Cell, f: impl Fn(&Summary) -> f64) -> Option<(f64, f64, f64)> {
+pub(crate) fn spread(cell: &Cell, f: impl Fn(&Summary) -> f64) -> Option<(f64, f64, f64)> {
     median_range(cell.runs.iter().map(f).collect())
 }
 
 /// (median, min, max) of the cell's camber RMS (m).
-pub fn camber_rms_spread(cell: &Cell) -> Option<(f64, f64, f64)> {
+pub(crate) fn camber_rms_spread(cell: &Cell) -> Option<(f64, f64, f64)> {
     median_range(cell.camber_rms.clone())
 }
 

@@ -1,4 +1,4 @@
-//! One module per subcommand, each with its entry point `command`; [`load_scenario`] is
+//! One module per subcommand, each with its entry point `command`; `load_scenario` is
 //! shared by the commands that read a scenario file.
 
 pub mod analyze;

@@ -2,23 +2,23 @@
 //! (`sweeps/comparison.toml`), the paper's laws (Eq. 13 with the foils held, and the combined
 //! controller) included.
 //!
-//! - **Free parameters** ([`free_parameters`]): each law's gains, filters and limits, six
+//! - **Free parameters** (`free_parameters`): each law's gains, filters and limits, six
 //!   at most, searched in log space within two decades either side of the untuned file's
 //!   value (gains), or within stated absolute bounds (`tau_d_s` in [1e-3, 1] s,
 //!   `theta_max_rad` in [0.05, 1.2] rad). Signs are those of the untuned law. The
 //!   baselines are tuned with `feedforward = "reference"` (the paper's laws have it by
 //!   construction), so every law has the same two-degree-of-freedom structure.
 //! - **Training set**: the nominal plant (the spec's first plant), every condition of the
-//!   spec, random seas with seeds [`TRAIN_SEEDS`] (calm, the regular wave, two seas x 2
+//!   spec, random seas with seeds `TRAIN_SEEDS` (calm, the regular wave, two seas x 2
 //!   seeds: 6 runs).
-//! - **Objective** ([`run_cost`]): the mean over the training runs of
+//! - **Objective** (`run_cost`): the mean over the training runs of
 //!   `max|z - y_r| / 1 cm + RMS(delta) / camber limit` (the vehicle's limit, 40 mm on the
 //!   physical vehicle), every run under the vehicle's actuator limits; a run that stops
 //!   (divergence, b* collapse) or a law that cannot be built (e.g. a non-Hurwitz Pi(s))
-//!   costs [`FAILED_RUN_COST`] per run.
-//! - **Optimiser**: [`optimise::minimise`] (the start point, a Latin hypercube,
+//!   costs `FAILED_RUN_COST` per run.
+//! - **Optimiser**: `optimise::minimise` (the start point, a Latin hypercube,
 //!   then Nelder-Mead), the same evaluation budget for every law.
-//! - **Held out**: random seas with seeds [`HELD_OUT_SEEDS`] on every plant, and the
+//! - **Held out**: random seas with seeds `HELD_OUT_SEEDS` on every plant, and the
 //!   conditions without random phases on the other plants (the +-25 % plants are never seen in training).
 //!
 //! Runs go in parallel and are gathered in order, so a result is bit-identical for any

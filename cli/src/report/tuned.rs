@@ -30,7 +30,7 @@ fn cell_text(c: Option<&Cell>) -> (String, String, String) {
 }
 
 /// Appends the tuned section; nothing when no cell is tuned.
-pub fn render_tuned(out: &mut String, cells: &[Cell], headers: &[(String, Vec<String>)]) {
+pub(crate) fn render_tuned(out: &mut String, cells: &[Cell], headers: &[(String, Vec<String>)]) {
     if !cells.iter().any(|c| c.tuned) {
         return;
     }

@@ -177,7 +177,7 @@ pub fn set_toml_path(
 
 /// Parses the value of a `--set key=value` override as TOML (a number, a boolean, an
 /// array or table, or a quoted string); bare words are taken as strings.
-pub fn parse_override_value(text: &str) -> toml::Value {
+pub(crate) fn parse_override_value(text: &str) -> toml::Value {
     toml::from_str::<toml::Table>(&format!("v = {text}"))
         .ok()
         .and_then(|mut t| t.remove("v"))

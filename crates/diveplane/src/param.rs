@@ -46,6 +46,12 @@ pub fn finite(field: &'static str, value: f64) -> Result<f64, ParamError> {
 }
 
 /// `value` if it is positive and finite.
+///
+/// ```
+/// use diveplane::param::positive;
+/// assert_eq!(positive("k1", 0.5), Ok(0.5));
+/// assert_eq!(positive("k1", -1.0).unwrap_err().to_string(), "k1 must be positive and finite, got -1");
+/// ```
 pub fn positive(field: &'static str, value: f64) -> Result<f64, ParamError> {
     check(field, value > 0.0 && value.is_finite(), "positive and finite", value).map(|()| value)
 }

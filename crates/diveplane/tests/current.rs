@@ -53,7 +53,12 @@ fn deviation_from_still_water(params: &VehicleParams, w_c: f64) -> ([f64; 4], f6
     let b = rk4(still, [0.5, 0.0, 0.0, 0.0, 0.0], h, n);
     let mut dev = [0.0f64; 4];
     let mut theta_max = 0.0f64;
-    for (xa, xb) in a.iter().zip(&b) {
+    for (k, (xa, xb)) in a.iter().zip(&b).enumerate() {
+        // Exact invariance (the current fixed in the earth frame) moves the body by w_c t;
+        // the projection on the heave axis differs from it by w_c ∫(1 - cos theta) dt.
+        let t = k as f64 * h;
+        let projection = w_c * (t - xb[4]);
+        assert!((xa[0] - xb[0] - w_c * t).abs() <= projection + 1e-9 + 1e-3 * w_c * t);
         let d = [xa[0] - xb[0] - w_c * xb[4], xa[1] - w_c - xb[1], xa[2] - xb[2], xa[3] - xb[3]];
         for i in 0..4 {
             dev[i] = dev[i].max(d[i].abs());
@@ -148,12 +153,18 @@ fn scenario_files_choose_and_compose_disturbances_by_kind() {
         (
             "mixed.toml",
             "[[disturbance]]\nkind = \"current\"\nvertical_m_s = 0.01\n[[disturbance]]\nkind = \"wave\"\nfrequency_rad_s = 5.8\ndecay_per_m = 0.1\nforce_amplitude_n = 0.3\nforce_phase_deg = 0\nmoment_amplitude_nm = 0.3\nmoment_phase_deg = 0\nfluid_velocity_amplitude_m_s = 0.03\nfluid_velocity_phase_deg = 0\n",
-            "disturbance[1]",
+            "disturbance[1].kind",
         ),
         (
             "depths.toml",
             "[[disturbance]]\nkind = \"sea\"\n[[disturbance]]\nkind = \"sea\"\nmean_depth_m = 3.0\n",
-            "disturbance[1]",
+            "disturbance[1].mean_depth_m",
+        ),
+        (
+            // Each sea alone leaves the body below its crest; together they do not.
+            "crests.toml",
+            "[[disturbance]]\nkind = \"sea\"\nhs_m = 1.0\nmean_depth_m = 1.2\n[[disturbance]]\nkind = \"sea\"\nhs_m = 1.0\nseed = 2\nmean_depth_m = 1.2\n",
+            "disturbance[1].mean_depth_m",
         ),
         ("twice.toml", "[sea]\nhs_m = 0.2\n[disturbance]\nkind = \"current\"\nvertical_m_s = 0.01\n", "[sea] is its one-table shorthand"),
     ];

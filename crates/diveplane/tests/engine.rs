@@ -117,3 +117,34 @@ fn wave_solver_statistics_are_pinned() {
     let st = s.run().unwrap().stats;
     assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1655, 531, 13118), "{st:?}");
 }
+
+/// A law with more continuous states than the loop's fixed capacity is refused with the
+/// counts, not a panic.
+#[test]
+fn a_law_with_too_many_states_is_refused() {
+    use diveplane::control::{CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw};
+    use diveplane::sim::ClosedLoop;
+    use diveplane::vehicle::{VehicleModel, VehicleParams};
+    #[derive(Clone, Debug)]
+    struct Wide;
+    impl DepthLaw for Wide {
+        fn name(&self) -> &'static str {
+            "wide"
+        }
+        fn aux_names(&self) -> &'static [&'static str] {
+            &["a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "k", "l"]
+        }
+        fn command(&self, i: &DepthInput, _rates: &mut [f64]) -> Result<DepthCommand, ControlError> {
+            Ok(DepthCommand::new(0.0, i.x[0]))
+        }
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/paper.toml");
+    let plant = VehicleModel::new(&VehicleParams::load(&root).unwrap());
+    let command = CommandGenerator::FourthOrder { lambda: 0.45, initial_depth: 0.0, target_depth: 1.0 };
+    match ClosedLoop::new(plant, Wide, command) {
+        Err(ControlError::TooManyStates { states: 12, max }) => {
+            assert_eq!(max, 8, "16 slots less the plant's 4 and the command's 4")
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -29,7 +29,7 @@ impl SplitMix64 {
 
 /// The outcome of [`minimise`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct Minimum {
+pub(crate) struct Minimum {
     /// The best point found (unit box).
     pub x: Vec<f64>,
     /// f there.
@@ -69,7 +69,7 @@ impl<F: FnMut(&[f64]) -> f64> Counter<'_, F> {
 }
 
 /// Minimises `f` over `[0, 1]^n` from `start`, with at most `budget` evaluations.
-pub fn minimise<F: FnMut(&[f64]) -> f64>(mut f: F, start: &[f64], budget: usize, seed: u64) -> Minimum {
+pub(crate) fn minimise<F: FnMut(&[f64]) -> f64>(mut f: F, start: &[f64], budget: usize, seed: u64) -> Minimum {
     let n = start.len();
     let mut rng = SplitMix64(seed);
     let mut c = Counter { f: &mut f, left: budget.max(1), used: 0, best: None };

@@ -157,6 +157,15 @@ pub fn analyze(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
 /// negative real zero). A vehicle whose tail lift makes M_w negative has both zeros in the
 /// left half-plane: it is minimum phase, `design_error` says so, and mu1, mu2 and C~ are NaN.
 /// Errors are only those that make A and b themselves unusable.
+///
+/// ```
+/// use diveplane::analysis::analyze_plant;
+/// use diveplane::vehicle::{VehicleModel, VehicleParams};
+/// let p = VehicleParams::load("../../vehicles/paper.toml".as_ref()).unwrap();
+/// let a = analyze_plant(&VehicleModel::new(&p)).unwrap();
+/// // The paper vehicle is non-minimum phase: a zero at +mu1 (Eq. 42, 4.53 in the paper).
+/// assert!(a.mu1 > 4.0 && a.mu1 < 5.0);
+/// ```
 pub fn analyze_plant(model: &VehicleModel) -> Result<LinearAnalysis, AnalysisError> {
     let (a, bfull) = model.linear_design();
     let b: Vector4<f64> = bfull.column(0).into_owned();

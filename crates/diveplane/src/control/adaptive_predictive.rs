@@ -64,7 +64,7 @@ fn dot9(a: &[f64; 9], b: &[f64; 9]) -> f64 {
 /// The weighted one-step-ahead law of Eq. (35) for a 1 x 2 beta_0:
 /// `St~ = (lambda_d I + beta_0^T beta_0)^{-1} beta_0^T r = beta_0^T r / (lambda_d + |beta_0|²)`
 /// (Sherman-Morrison), with `r = theta*_r(k+1) - v(q^-1) theta~(k) - beta'(q^-1) St~(k-1)`.
-pub fn one_step_ahead(beta0: [f64; 2], lambda_d: f64, r: f64) -> [f64; 2] {
+pub(crate) fn one_step_ahead(beta0: [f64; 2], lambda_d: f64, r: f64) -> [f64; 2] {
     let den = lambda_d + beta0[0] * beta0[0] + beta0[1] * beta0[1];
     if den > 0.0 {
         [beta0[0] * r / den, beta0[1] * r / den]

@@ -62,7 +62,7 @@ impl CommandGenerator {
 
     /// Number of states of the generator's own model, `(y_r, y_r', ...)`, when it is
     /// integrated with the loop: 4 for the fourth order, 2 for Eq. (8).
-    pub fn model_states(&self) -> usize {
+    pub(crate) fn model_states(&self) -> usize {
         match self {
             Self::FourthOrder { .. } => 4,
             Self::SecondOrder { .. } => 2,
@@ -70,7 +70,7 @@ impl CommandGenerator {
     }
 
     /// The model's state at rest at the initial depth.
-    pub fn model_initial(&self, y: &mut [f64]) {
+    pub(crate) fn model_initial(&self, y: &mut [f64]) {
         y.fill(0.0);
         y[0] = match *self {
             Self::SecondOrder { initial_depth, .. } | Self::FourthOrder { initial_depth, .. } => initial_depth,
@@ -80,7 +80,7 @@ impl CommandGenerator {
     /// `[y_r, y_r', y_r'', y_r''']` from the model's state `y` driven towards `target` (m),
     /// and the state's time derivative in `rates`. Integrated with the plant, the reference
     /// carries the same discretisation as the state the law compares it with.
-    pub fn model_reference(&self, y: &[f64], target: f64, rates: &mut [f64]) -> [f64; 4] {
+    pub(crate) fn model_reference(&self, y: &[f64], target: f64, rates: &mut [f64]) -> [f64; 4] {
         match *self {
             Self::FourthOrder { lambda: l, .. } => {
                 rates[..3].copy_from_slice(&y[1..4]);

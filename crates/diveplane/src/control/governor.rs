@@ -85,7 +85,7 @@ impl ReferenceGovernor {
         self.target
     }
     /// Time of the next update (s).
-    pub fn next_update(&self) -> f64 {
+    pub(crate) fn next_update(&self) -> f64 {
         self.next as f64 * self.settings.period
     }
 

@@ -36,7 +36,7 @@ pub type Matrix5 = SMatrix<f64, 5, 5>;
 pub type Vector5 = SVector<f64, 5>;
 
 /// The augmented design model `(A_a, b_a)` on `(e, w, q, theta, ∫e)`, `e = z - y_r`.
-pub fn augmented_design(analysis: &LinearAnalysis) -> (Matrix5, Vector5) {
+pub(crate) fn augmented_design(analysis: &LinearAnalysis) -> (Matrix5, Vector5) {
     let mut a = Matrix5::zeros();
     a.fixed_view_mut::<4, 4>(0, 0).copy_from(&analysis.a);
     a[(4, 0)] = 1.0;
@@ -46,7 +46,7 @@ pub fn augmented_design(analysis: &LinearAnalysis) -> (Matrix5, Vector5) {
 }
 
 /// Largest real part of the eigenvalues of `m` (1/s); negative for a Hurwitz matrix.
-pub fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
+pub(crate) fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
     m.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
@@ -56,7 +56,13 @@ fn bad(name: &'static str, requirement: &'static str, value: f64) -> ControlErro
 
 /// Relative residual of the CARE at `p`: `||A'P + PA - P G P + Q||_F` over the sum of the
 /// four terms' norms.
-pub fn care_residual(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
+pub(crate) fn care_residual(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> f64 {
     let Some(ri) = r.clone().try_inverse() else { return f64::INFINITY };
     let g = b * ri * b.transpose();
     let (t1, t2, t3) = (a.transpose() * p, p * a, p * &g * p);

@@ -28,7 +28,7 @@
 //!
 //! Tuning rule ([`DepthPid::tuned`], [`CascadedPid::tuned`]), not fitted to any metric:
 //! pole placement (Ackermann's formula) on the augmented design model
-//! `(e, w, q, theta, ∫e)` of [`super::lqr::augmented_design`], with target poles from a
+//! `(e, w, q, theta, ∫e)` of `super::lqr::augmented_design`, with target poles from a
 //! bandwidth `omega_b` (rad/s): every eigenvalue `lambda` of A is mirrored into the left
 //! half plane (`-|Re lambda| + i Im lambda`, the minimum-effort choice that the LQR's
 //! expensive-control limit also makes), and every target slower than `omega_b` (the two
@@ -67,7 +67,7 @@ fn finite(name: &'static str, value: f64) -> Result<f64, ControlError> {
 }
 
 /// The target poles of the tuning rule (see the module doc), on `(e, w, q, theta, ∫e)`.
-pub fn target_poles(analysis: &LinearAnalysis, bandwidth: f64) -> Result<[Complex<f64>; 5], ControlError> {
+pub(crate) fn target_poles(analysis: &LinearAnalysis, bandwidth: f64) -> Result<[Complex<f64>; 5], ControlError> {
     crate::param::positive("bandwidth_rad_s", bandwidth)?;
     let mut poles = [Complex::new(-bandwidth, 0.0); 5];
     for (p, lambda) in poles.iter_mut().zip(analysis.a.complex_eigenvalues().iter()) {

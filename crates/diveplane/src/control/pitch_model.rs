@@ -46,7 +46,7 @@ impl Predictor {
     }
 
     /// The inverse of [`Predictor::to_vector`].
-    pub fn from_vector(p: &[f64; 9]) -> Self {
+    pub(crate) fn from_vector(p: &[f64; 9]) -> Self {
         Self { v: [p[0], p[1], p[2]], beta: [[p[3], p[4]], [p[5], p[6]], [p[7], p[8]]] }
     }
 }
@@ -200,7 +200,7 @@ impl PitchModel {
 
     /// D_c(k) of Eq. (25) for a disturbance D_2(t) (rad/s²), by composite Simpson quadrature
     /// with `n` (even) intervals.
-    pub fn d_c(&self, k: usize, n: usize, d2: impl Fn(f64) -> f64) -> Vector2<f64> {
+    pub(crate) fn d_c(&self, k: usize, n: usize, d2: impl Fn(f64) -> f64) -> Vector2<f64> {
         let n = n.max(2) & !1;
         let h = self.period / n as f64;
         let t0 = k as f64 * self.period;
@@ -217,7 +217,7 @@ impl PitchModel {
 
 /// `∫_0^T exp(A (T - tau)) e_1 (c0 + c1 cos(omega tau + alpha)) dtau`, exactly, from the
 /// exponential of `[[A, e_1 c^T], [0, Omega]]` acting on `(0, 1, cos alpha, sin alpha)`.
-pub fn forced_response(a: &Matrix2<f64>, e: &Effectiveness, omega: f64, t: f64) -> Vector2<f64> {
+pub(crate) fn forced_response(a: &Matrix2<f64>, e: &Effectiveness, omega: f64, t: f64) -> Vector2<f64> {
     let mut m = SMatrix::<f64, 5, 5>::zeros();
     m.fixed_view_mut::<2, 2>(0, 0).copy_from(a);
     m[(0, 2)] = e.c0;

@@ -21,11 +21,11 @@ pub const MAX_VERTICAL_CURRENT: f64 = 0.5;
 
 /// A steady vertical current: the file spec and the model at once (its units are the
 /// model's).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SteadyCurrent {
-    /// Vertical water velocity w_c (m/s, positive down), |w_c| <= 0.5 and below the
-    /// vehicle's speed through the water.
+    /// Vertical water velocity w_c (m/s, positive down), |w_c| <= 0.5 and at most a
+    /// quarter of the vehicle's speed through the water.
     pub vertical_m_s: f64,
 }
 

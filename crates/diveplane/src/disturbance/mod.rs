@@ -1,7 +1,7 @@
 //! Disturbances of the closed loop, behind one trait so that other seas plug into it:
 //! the paper's regular wave of Eq. (2) (Section C), linear seas in the relative-velocity
 //! formulation (docs/waves.md) and a steady vertical current. Each kind is one module
-//! holding its file spec, its checks and its run-time model; the [`registry!`] line below
+//! holding its file spec, its checks and its run-time model; the `registry!` line below
 //! makes it selectable from a scenario file as `[disturbance] kind = "..."`, alone or
 //! composed with others of the same formulation (`[[disturbance]]`, [`Disturbances`]).
 
@@ -31,6 +31,12 @@ pub trait Disturbance {
     /// For a disturbance with a free surface, the depth of the centre below it (m) once the
     /// body at depth `z` reaches it, so that the run stops there; `None` while submerged.
     fn breached(&self, _z: f64) -> Option<f64> {
+        None
+    }
+
+    /// For a disturbance with a free surface, the largest crest above the mean surface that
+    /// the body must stay below (m).
+    fn crest(&self) -> Option<f64> {
         None
     }
 
@@ -160,6 +166,8 @@ registry! {
 pub struct CompositionError {
     /// The entry (0-based) that conflicts with an earlier one.
     pub index: usize,
+    /// Its field that conflicts.
+    pub field: &'static str,
     /// What conflicts.
     pub problem: String,
 }
@@ -175,28 +183,63 @@ impl Disturbances {
         Self::default()
     }
 
-    /// Checks that `specs` compose (one formulation; one free surface) and builds them.
-    /// Errors carry the entry's index.
+    /// Checks and builds each of `specs`, then that they compose: one formulation, one
+    /// free surface, and the body below the sum of the crests. Errors carry the entry's index
+    /// and, for a composition, the field it concerns.
+    ///
+    /// ```
+    /// use diveplane::disturbance::current::SteadyCurrent;
+    /// use diveplane::disturbance::sea::SeaState;
+    /// use diveplane::disturbance::{Disturbance, DisturbanceSpec, Disturbances, SeaBody};
+    /// let specs = [
+    ///     DisturbanceSpec::Sea(SeaState { hs_m: 0.2, tp_s: 3.0, ..SeaState::default() }),
+    ///     DisturbanceSpec::Current(SteadyCurrent { vertical_m_s: 0.05 }),
+    /// ];
+    /// let d = Disturbances::build(&specs, &SeaBody::default()).unwrap();
+    /// assert_eq!(d.describe(), "JONSWAP Hs 0.2 m, Tp 3 s, head sea + current 0.05 m/s down");
+    /// // The flows add: the current's 0.05 m/s rides on the sea's orbital velocity.
+    /// let sea_alone = Disturbances::build(&specs[..1], &SeaBody::default()).unwrap();
+    /// let w = |d: &Disturbances| d.flow(1.0, 0.0).unwrap().w;
+    /// assert!((w(&d) - w(&sea_alone) - 0.05).abs() < 1e-12);
+    /// ```
     pub fn build(specs: &[DisturbanceSpec], body: &SeaBody) -> Result<Self, (usize, DisturbanceBuildError)> {
-        for (i, s) in specs.iter().enumerate().skip(1) {
-            let first = &specs[0];
-            if s.formulation() != first.formulation() {
-                let e = CompositionError {
-                    index: i,
-                    problem: "a disturbance in the paper's reading of Eq. (2) (kind = \"wave\") gives its loads directly and does not compose with one in the relative-velocity formulation (docs/waves.md)".into(),
-                };
-                return Err((i, e.into()));
+        let built: Vec<Box<dyn DynDisturbance>> = specs
+            .iter()
+            .enumerate()
+            .map(|(i, s)| s.build(body).map_err(|e| (i, e.into())))
+            .collect::<Result<_, _>>()?;
+        let conflict = |index: usize, field: &'static str, problem: String| {
+            Err((index, CompositionError { index, field, problem }.into()))
+        };
+        let mut surface: Option<(f64, f64)> = None;
+        for (i, (s, d)) in specs.iter().zip(&built).enumerate() {
+            if s.formulation() != specs[0].formulation() {
+                return conflict(i, "kind", "a disturbance in the paper's reading of Eq. (2) (kind = \"wave\") gives its loads directly and does not compose with one in the relative-velocity formulation (docs/waves.md)".into());
             }
-            let mut depths = specs[..i].iter().rev().filter_map(DisturbanceSpec::surface_depth);
-            if let (Some(d), Some(earlier)) = (s.surface_depth(), depths.next()) {
-                if d != earlier {
-                    let problem = format!("mean_depth_m = {d} m, but an earlier entry puts the vehicle {earlier} m below the same surface");
-                    return Err((i, CompositionError { index: i, problem }.into()));
+            let (Some(depth), Some(crest)) = (s.surface_depth(), d.crest()) else { continue };
+            surface = match surface {
+                None => Some((depth, crest)),
+                Some((earlier, _)) if depth != earlier => {
+                    return conflict(
+                        i,
+                        "mean_depth_m",
+                        format!("{depth} m, but an earlier entry puts the vehicle {earlier} m below the same surface"),
+                    );
                 }
-            }
+                Some((_, crests)) if depth < crests + crest + body.radius_m => {
+                    return conflict(
+                        i,
+                        "mean_depth_m",
+                        format!(
+                            "{depth} m is above the composed seas' crests ({:.3} m) plus the hull radius",
+                            crests + crest
+                        ),
+                    );
+                }
+                Some((_, crests)) => Some((depth, crests + crest)),
+            };
         }
-        let built = specs.iter().enumerate().map(|(i, s)| s.build(body).map_err(|e| (i, e.into())));
-        Ok(Self(built.collect::<Result<_, _>>()?))
+        Ok(Self(built))
     }
 
     /// A single built disturbance.

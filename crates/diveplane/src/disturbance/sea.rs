@@ -61,7 +61,7 @@ pub const MAX_REGULAR_STEEPNESS: f64 = 1.0 / 7.0;
 
 /// A regular wave train (linear, deep water), as [`SeaState`] gives it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RegularTrain {
+pub(crate) struct RegularTrain {
     /// Wave height H = 2 a (m) > 0.
     pub height_m: f64,
     /// Wave period T (s), in the earth frame (the vehicle meets it at omega_e).
@@ -140,7 +140,7 @@ impl SeaState {
     }
 
     /// The regular train, if the spectrum is `"regular"`; refuses the fields of the other kind.
-    pub fn regular_train(&self) -> Result<Option<RegularTrain>, ParamError> {
+    pub(crate) fn regular_train(&self) -> Result<Option<RegularTrain>, ParamError> {
         match (self.spectrum, self.height_m, self.period_s) {
             (SpectrumKind::Jonswap, None, None) => Ok(None),
             (SpectrumKind::Jonswap, h, _) => Err(ParamError::new(
@@ -230,7 +230,7 @@ pub fn jonswap(omega: f64, hs_m: f64, tp_s: f64, gamma: f64) -> f64 {
 
 /// The limiting steepness Hs / lambda_p of a sea state of peak period `tp_s`
 /// (DNV-RP-C205, 2010, Sec. 3.5.5.4: 1/10 up to 8 s, 1/15 from 15 s, linear between).
-pub fn max_sea_steepness(tp_s: f64) -> f64 {
+pub(crate) fn max_sea_steepness(tp_s: f64) -> f64 {
     let t = ((tp_s - 8.0) / 7.0).clamp(0.0, 1.0);
     1.0 / 10.0 + t * (1.0 / 15.0 - 1.0 / 10.0)
 }
@@ -259,10 +259,23 @@ pub struct IrregularSea {
     sea: SeaState,
     body: SeaBody,
     components: Vec<Component>,
+    crest: f64,
 }
 
 impl IrregularSea {
     /// Validates the sea and the body and precomputes the components.
+    ///
+    /// ```
+    /// use diveplane::disturbance::sea::{IrregularSea, SeaBody, SeaState};
+    /// let sea = IrregularSea::new(SeaState::default(), SeaBody::default()).unwrap();
+    /// assert_eq!(sea.len(), 256);
+    /// // One regular train: a single component.
+    /// let train = IrregularSea::new(SeaState::regular(0.1, 2.2), SeaBody::default()).unwrap();
+    /// assert_eq!(train.len(), 1);
+    /// // Every field is checked, and the error names it.
+    /// let steep = SeaState { hs_m: 25.0, ..SeaState::default() };
+    /// assert_eq!(IrregularSea::new(steep, SeaBody::default()).unwrap_err().field, "hs_m");
+    /// ```
     pub fn new(sea: SeaState, body: SeaBody) -> Result<Self, ParamError> {
         check("hs_m", sea.hs_m > 0.0 && sea.hs_m < 20.0, "in (0, 20) m", sea.hs_m)?;
         check("tp_s", (2.0..=25.0).contains(&sea.tp_s), "in [2, 25] s", sea.tp_s)?;
@@ -348,7 +361,7 @@ impl IrregularSea {
                 }
             })
             .collect();
-        Ok(Self { sea, body, components })
+        Ok(Self { sea, body, components, crest })
     }
 
     /// The sea state.
@@ -368,7 +381,8 @@ impl IrregularSea {
         self.components.is_empty()
     }
     /// The variance of the sampled components, `sum a_i² / 2` (m²), close to Hs²/16.
-    pub fn sampled_variance(&self) -> f64 {
+    #[cfg(test)]
+    pub(crate) fn sampled_variance(&self) -> f64 {
         self.components.iter().map(|c| c.elevation * c.elevation / 2.0).sum()
     }
     /// Frequency spacing d omega (rad/s); see the module doc for the record's period.
@@ -384,12 +398,9 @@ impl IrregularSea {
     pub fn frequencies(&self) -> impl Iterator<Item = f64> + '_ {
         self.components.iter().map(|c| c.omega)
     }
-    /// The encounter frequencies omega_e,i (rad/s).
-    pub fn encounter_frequencies(&self) -> impl Iterator<Item = f64> + '_ {
-        self.components.iter().map(|c| c.omega_e)
-    }
     /// Vertical fluid velocity (m/s, down) at body station `x` (m) and depth `z` (m), unfitted.
-    pub fn fluid_velocity(&self, t: f64, x: f64, z: f64) -> f64 {
+    #[cfg(test)]
+    pub(crate) fn fluid_velocity(&self, t: f64, x: f64, z: f64) -> f64 {
         let d = (self.sea.mean_depth_m + z).max(0.0);
         let cos_beta = self.sea.heading_deg.to_radians().cos();
         self.components
@@ -402,7 +413,7 @@ impl IrregularSea {
 /// One component of the fitted flow as complex amplitudes: `w̄(t) = Re(w e^{i omega_e t})`,
 /// `q_f(t) = Re(q e^{i omega_e t})`, at a given depth (phase included).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FlowPhasor {
+pub(crate) struct FlowPhasor {
     /// Wave frequency omega (rad/s).
     pub omega: f64,
     /// Encounter frequency omega_e (rad/s).
@@ -422,7 +433,7 @@ pub struct FlowPhasor {
 impl IrregularSea {
     /// The components' fitted flow at depth `z` (m) as complex amplitudes, for frequency-domain
     /// analysis (`crate::analysis::wave_response`).
-    pub fn phasors(&self, z: f64) -> impl Iterator<Item = FlowPhasor> + '_ {
+    pub(crate) fn phasors(&self, z: f64) -> impl Iterator<Item = FlowPhasor> + '_ {
         let d = (self.sea.mean_depth_m + z).max(0.0);
         self.components.iter().map(move |c| {
             let decay = (-c.k * d).exp();
@@ -477,6 +488,10 @@ impl Disturbance for IrregularSea {
             f.q_rate_body -= c.omega_e * q * s;
         }
         Some(f)
+    }
+
+    fn crest(&self) -> Option<f64> {
+        Some(self.crest)
     }
 
     fn breached(&self, z: f64) -> Option<f64> {

@@ -47,11 +47,8 @@ impl DisturbanceKind for WaveSpec {
     fn build(&self, _body: &SeaBody) -> Result<WaveDisturbance, ParamError> {
         let f = self.frequency_rad_s;
         if !(f <= MAX_WAVE_FREQUENCY) {
-            return Err(ParamError::requires(
-                "frequency_rad_s",
-                "in the plausible range (0, 50] rad/s (a wave period of 0.13 s or longer)",
-                f,
-            ));
+            let range = format!("in the plausible range (0, {MAX_WAVE_FREQUENCY}] rad/s (a wave period of 0.13 s or longer)");
+            return Err(ParamError::requires("frequency_rad_s", &range, f));
         }
         WaveDisturbance::new(RegularWave {
             frequency: f,

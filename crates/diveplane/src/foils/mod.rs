@@ -272,12 +272,12 @@ pub struct FoilPair {
 
 /// Peak tip acceleration (m/s^2) of a sinusoidal stroke of travel `a` (m, peak to peak)
 /// at `f` (Hz): `(2 pi f)^2 A / 2`.
-pub fn tip_acceleration(f: f64, a: f64) -> f64 {
+pub(crate) fn tip_acceleration(f: f64, a: f64) -> f64 {
     2.0 * PI * PI * f * f * a
 }
 
 /// The largest tip travel (m) at `f` (Hz) whose peak acceleration stays within `acc` (m/s^2).
-pub fn travel_for_acceleration(f: f64, acc: f64) -> f64 {
+pub(crate) fn travel_for_acceleration(f: f64, acc: f64) -> f64 {
     acc / (2.0 * PI * PI * f * f)
 }
 
@@ -367,7 +367,7 @@ impl FoilPair {
     }
 
     /// Phases for a mode with alpha_1 = `alpha1`.
-    pub fn phases_for(mode: FlapMode, alpha1: f64) -> [f64; 2] {
+    pub(crate) fn phases_for(mode: FlapMode, alpha1: f64) -> [f64; 2] {
         match mode {
             FlapMode::Clapping => [alpha1, alpha1 + PI],
             FlapMode::Waving => [alpha1, alpha1],

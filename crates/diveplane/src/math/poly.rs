@@ -6,7 +6,7 @@
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
 /// `C (sI - A)^{-1} b = num(s) / den(s)`, with `den` monic of degree N.
-pub fn transfer_function<const N: usize>(
+pub(crate) fn transfer_function<const N: usize>(
     a: &SMatrix<f64, N, N>,
     b: &SVector<f64, N>,
     c: &SVector<f64, N>,
@@ -44,7 +44,7 @@ pub fn roots(p: &[f64]) -> Vec<Complex<f64>> {
 }
 
 /// [`roots`] with at most `max_niter` QR iterations (0: no limit); `None` if they do not converge.
-pub fn try_roots(p: &[f64], max_niter: usize) -> Option<Vec<Complex<f64>>> {
+pub(crate) fn try_roots(p: &[f64], max_niter: usize) -> Option<Vec<Complex<f64>>> {
     let Some(n) = p.len().checked_sub(1).filter(|&n| n > 0) else {
         return Some(Vec::new());
     };

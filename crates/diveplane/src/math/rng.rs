@@ -5,7 +5,7 @@
 //! output is a pure function of `(seed, i)` and identical on every platform.
 
 /// The Weyl increment gamma: 2^64 / golden ratio, odd.
-pub const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+pub(crate) const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
 
 /// The finaliser (Stafford's variant 13 of the MurmurHash3 mixer): a bijection on `u64`.
 fn mix(mut z: u64) -> u64 {

@@ -49,7 +49,7 @@ impl<'de> Deserialize<'de> for DisturbanceList {
 }
 
 /// The file's disturbances in order, each with the prefix its fields are named under.
-pub fn entries(path: &Path, file: &ScenarioFile) -> Result<Vec<(String, DisturbanceSpec)>, ConfigError> {
+pub(crate) fn entries(path: &Path, file: &ScenarioFile) -> Result<Vec<(String, DisturbanceSpec)>, ConfigError> {
     let mut out = Vec::new();
     if let Some(w) = &file.waves {
         out.push(("waves".to_string(), DisturbanceSpec::Wave(w.clone())));
@@ -82,14 +82,14 @@ pub fn entries(path: &Path, file: &ScenarioFile) -> Result<Vec<(String, Disturba
 }
 
 /// The body the disturbances act on, from the nominal vehicle.
-pub fn body(vehicle: &VehicleParams) -> SeaBody {
+pub(crate) fn body(vehicle: &VehicleParams) -> SeaBody {
     let r = &vehicle.reference;
     let radius = vehicle.crossflow.breadth.as_ref().map_or(SeaBody::default().radius_m, |b| 0.5 * b.value);
     SeaBody { length_m: r.length.value, radius_m: radius, gravity_m_s2: r.gravity.value, speed_m_s: r.speed.value }
 }
 
 /// Checks and builds the file's disturbances (calm water when there are none).
-pub fn build(path: &Path, file: &ScenarioFile, vehicle: &VehicleParams) -> Result<Disturbances, ConfigError> {
+pub(crate) fn build(path: &Path, file: &ScenarioFile, vehicle: &VehicleParams) -> Result<Disturbances, ConfigError> {
     let entries = entries(path, file)?;
     let specs: Vec<DisturbanceSpec> = entries.iter().map(|(_, s)| s.clone()).collect();
     Disturbances::build(&specs, &body(vehicle)).map_err(|(i, e)| {
@@ -98,7 +98,9 @@ pub fn build(path: &Path, file: &ScenarioFile, vehicle: &VehicleParams) -> Resul
             DisturbanceBuildError::Param(p) => {
                 ConfigError::invalid(path, format!("{prefix}.{}", p.field), p.to_string())
             }
-            DisturbanceBuildError::Composition(c) => ConfigError::invalid(path, prefix.clone(), c.problem),
+            DisturbanceBuildError::Composition(c) => {
+                ConfigError::invalid(path, format!("{prefix}.{}", c.field), c.problem)
+            }
         }
     })
 }

@@ -3,13 +3,17 @@
 //! and builds the one closed loop of [`crate::sim::ClosedLoop`], and [`Scenario::run`]
 //! simulates it.
 
-pub mod disturbance;
+mod disturbance;
 mod file;
-pub mod laws;
+mod laws;
 mod metrics;
 
+pub use disturbance::DisturbanceList;
 pub use file::*;
-pub use laws::{ControllerSpec, DepthSpec, PitchSpec, ScenarioDepthLaw, ScenarioPitchLaw, SwitchingSpec};
+pub use laws::{
+    CascadedPidSpec, CombinedSpec, ControllerSpec, DepthSpec, DorsalOnlySpec, PidSpec, PitchSpec, ScenarioDepthLaw,
+    ScenarioPitchLaw, SceneLaw, SwitchingSpec,
+};
 pub use metrics::{ActuatorMetrics, CombinedMetrics, Summary};
 
 use crate::analysis::{analyze_plant, LinearAnalysis};
@@ -127,6 +131,14 @@ fn positive(path: &Path, field: &str, v: f64) -> Result<f64, ConfigError> {
 
 impl Scenario {
     /// Reads, validates and builds a scenario file.
+    ///
+    /// ```
+    /// use diveplane::scenario::Scenario;
+    /// let s = Scenario::load("../../scenarios/paper/fig3_nominal.toml".as_ref()).unwrap();
+    /// let run = s.run().unwrap();
+    /// // Fig. 3: the 1 m dive, followed to within a few centimetres.
+    /// assert!(run.summary.max_depth_error_m < 0.05);
+    /// ```
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let file: ScenarioFile = load_toml(path)?;
         Self::from_file(path, file)
@@ -135,6 +147,17 @@ impl Scenario {
     /// Reads a scenario file, applies `key = value` overrides to it (dotted paths of the
     /// file, e.g. `controller.k1`, values in TOML syntax), and validates the result as
     /// [`Scenario::load`] does. An override of a key the schema does not have is refused.
+    ///
+    /// ```
+    /// use diveplane::scenario::Scenario;
+    /// let set = [("command.target_depth_m".to_string(), "2.0".to_string())];
+    /// let s = Scenario::load_with_overrides("../../scenarios/paper/fig3_nominal.toml".as_ref(), &set).unwrap();
+    /// assert_eq!(s.target_depth(), 2.0);
+    /// // A key the schema does not have is refused, naming it.
+    /// let typo = [("command.target_depht_m".to_string(), "2.0".to_string())];
+    /// let e = Scenario::load_with_overrides("../../scenarios/paper/fig3_nominal.toml".as_ref(), &typo).unwrap_err();
+    /// assert!(e.to_string().contains("target_depht_m"));
+    /// ```
     pub fn load_with_overrides(path: &Path, overrides: &[(String, String)]) -> Result<Self, ConfigError> {
         let mut value: toml::Value = load_toml(path)?;
         for (key, text) in overrides {

@@ -178,6 +178,17 @@ struct Evaluation {
 impl<D: DepthLaw> ClosedLoop<D> {
     /// The plant under `depth` following `command`, in calm water, with an ideal camber
     /// actuator and no foils (f_p = m_p = 0, Eq. 39).
+    ///
+    /// ```
+    /// use diveplane::scenario::Scenario;
+    /// use diveplane::sim::{ClosedLoop, Rk4, Sampling};
+    /// // The paper's Eq. (56) law, as its scenario designs it, on a plant of its own.
+    /// let s = Scenario::load("../../scenarios/paper/fig3_nominal.toml".as_ref()).unwrap();
+    /// let law = s.closed_loop.depth_law().clone();
+    /// let l = ClosedLoop::new(s.plant_model().clone(), law, *s.closed_loop.command()).unwrap();
+    /// let run = l.run(Rk4::new(1e-3), [0.0; 4], Sampling { t_end: 1.0, dt: 0.1 });
+    /// assert_eq!(run.samples.len(), 11);
+    /// ```
     pub fn new(plant: VehicleModel, depth: D, command: CommandGenerator) -> Result<Self, ControlError> {
         command.validate()?;
         let mut l = Self {
@@ -220,7 +231,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             });
         }
         if len > MAX_STATES {
-            return Err(ControlError::TooManyStates { states: aux.len(), max: MAX_STATES - len + aux.len() });
+            return Err(ControlError::TooManyStates { states: aux.len(), max: MAX_STATES + aux.len() - len });
         }
         self.names = [""; MAX_STATES];
         self.names[..4].copy_from_slice(&STATE_NAMES);

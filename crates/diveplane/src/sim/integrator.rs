@@ -340,7 +340,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
 }
 
 /// Cubic Hermite interpolation between two step ends at time `ts`.
-pub fn hermite<const N: usize>(
+pub(crate) fn hermite<const N: usize>(
     t0: f64,
     x0: &SVector<f64, N>,
     f0: &SVector<f64, N>,

@@ -31,6 +31,14 @@ impl CamberActuator {
 
     /// An actuator with an optional magnitude limit δ_max (m), rate limit δ'_max (m/s) and
     /// servo time constant τ (s). A rate limit needs a lag.
+    ///
+    /// ```
+    /// use diveplane::vehicle::CamberActuator;
+    /// let a = CamberActuator::new(Some(0.04), Some(0.2), Some(0.05)).unwrap();
+    /// assert_eq!(a.clip(0.1), 0.04);
+    /// // A rate limit without a servo lag has nothing to act on.
+    /// assert_eq!(CamberActuator::new(None, Some(0.2), None).unwrap_err().field, "rate_max_m_s");
+    /// ```
     pub fn new(max: Option<f64>, rate_max: Option<f64>, lag: Option<f64>) -> Result<Self, ParamError> {
         let check = |field, v: Option<f64>| match v {
             Some(value) if !(value > 0.0 && value.is_finite()) => {
@@ -63,11 +71,11 @@ impl CamberActuator {
         self.lag
     }
     /// Whether the applied camber is a state of the loop (it is when there is a lag).
-    pub fn has_state(&self) -> bool {
+    pub(crate) fn has_state(&self) -> bool {
         self.lag.is_some()
     }
     /// Whether any limit is set.
-    pub fn is_limited(&self) -> bool {
+    pub(crate) fn is_limited(&self) -> bool {
         self.max.is_finite() || self.rate_max.is_finite()
     }
 
@@ -83,7 +91,7 @@ impl CamberActuator {
     }
 
     /// Whether the actuator is at a limit: the command is past δ_max, or the servo is rate-limited.
-    pub fn at_limit(&self, applied: f64, command: f64) -> bool {
+    pub(crate) fn at_limit(&self, applied: f64, command: f64) -> bool {
         command.abs() > self.max || (self.has_state() && self.rate(applied, command).abs() >= self.rate_max)
     }
 }

@@ -63,7 +63,7 @@ impl BreadthProfile {
     }
 
     /// Linear interpolation of the breadth (m) at `x` (zero outside the body).
-    pub fn breadth_at(&self, x: f64) -> f64 {
+    pub(crate) fn breadth_at(&self, x: f64) -> f64 {
         let s = &self.stations;
         if x < s[0].0 || x > s[s.len() - 1].0 {
             return 0.0;
@@ -77,7 +77,7 @@ impl BreadthProfile {
     /// `∫ b² x² dx / ∫ b² dx` (m²): the squared radius of gyration about x = 0 of a body
     /// whose section area goes as b(x)² (circular sections), L²/12 for a constant breadth.
     /// Exact: b² x² is a polynomial of degree 4 on every piece. Zero for a body of no breadth.
-    pub fn area_weighted_second_moment(&self) -> f64 {
+    pub(crate) fn area_weighted_second_moment(&self) -> f64 {
         let (mut area, mut second) = (0.0, 0.0);
         for pair in self.stations.windows(2) {
             let ((xa, ba), (xb, bb)) = (pair[0], pair[1]);

@@ -181,7 +181,7 @@ pub struct Crossflow {
 pub struct Limits {
     /// theta_m (rad) < pi/2: a run whose |theta| reaches it stops (Eq. 12 assumes |theta| <= theta_m).
     pub theta_max: Param,
-    /// Rated depth (m): no command or initial depth may lie deeper (default [`DEFAULT_RATED_DEPTH_M`]).
+    /// Rated depth (m): no command or initial depth may lie deeper (default [`DEFAULT_RATED_DEPTH_M`](crate::vehicle::DEFAULT_RATED_DEPTH_M)).
     #[serde(default)]
     pub rated_depth: Option<Param>,
 }
@@ -314,6 +314,14 @@ pub const SCALABLE: &[&str] = &[
 
 impl VehicleParams {
     /// Reads and validates a vehicle file.
+    ///
+    /// ```
+    /// use diveplane::vehicle::{VehicleModel, VehicleParams};
+    /// let p = VehicleParams::load("../../vehicles/paper.toml".as_ref()).unwrap();
+    /// let m = VehicleModel::new(&p);
+    /// // At rest and level, the depth does not change (z' = w cos theta - U sin theta).
+    /// assert_eq!(m.drift([0.0; 4])[0], 0.0);
+    /// ```
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let params: Self = load_toml(path)?;
         params.validate(path)?;

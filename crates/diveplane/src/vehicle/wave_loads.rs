@@ -67,9 +67,4 @@ impl VehicleModel {
         let forcing = Forcing { zdot_fluid: 0.0, ..forcing };
         self.rhs_with_crossflow(x, forcing, x[1] - flow.w, x[2] - flow.q)
     }
-
-    /// The pitch inertia of the displaced water about the centre (kg m²).
-    pub fn displaced_pitch_inertia(&self) -> f64 {
-        self.displaced_pitch_inertia
-    }
 }

@@ -1,7 +1,7 @@
 //! The laws a scenario file can name (`[controller] kind = ...`). Each is one module that
 //! holds its file spec, its checks and its builder from the shared [`BuildContext`]; its
 //! run-time half is in `crate::control`, which knows nothing of files. The
-//! [`controllers!`] line below makes a module selectable: adding a law takes its module and
+//! `controllers!` line below makes a module selectable: adding a law takes its module and
 //! that one line.
 
 mod adaptive_predictive;
@@ -25,7 +25,7 @@ use std::path::Path;
 
 /// What every law's builder may use: the files, the nominal vehicle (the controller's
 /// model) and its linear analysis.
-pub struct BuildContext<'a> {
+pub(crate) struct BuildContext<'a> {
     /// The scenario file, for errors.
     pub path: &'a Path,
     /// The vehicle file, for errors about its values.
@@ -42,7 +42,7 @@ pub struct BuildContext<'a> {
 
 /// The caudal-foil half of a controller: the foils as flown, the pitch law, theta*(t) and
 /// the discrete pitch model the law was designed on.
-pub struct PitchPart {
+pub(crate) struct PitchPart {
     /// The foil pair.
     pub foils: FoilPair,
     /// The pitch law.
@@ -54,7 +54,7 @@ pub struct PitchPart {
 }
 
 /// A built controller: the depth law, and the pitch half when it flies the foils.
-pub struct BuiltController {
+pub(crate) struct BuiltController {
     /// The dorsal depth law.
     pub depth: ScenarioDepthLaw,
     /// The caudal half, for a controller that flies the foils.
@@ -62,7 +62,7 @@ pub struct BuiltController {
 }
 
 /// A law's file spec: its checks and its builder.
-pub trait ControllerKind {
+pub(crate) trait ControllerKind {
     /// Whether it flies the caudal foils (and so needs `[foils]`); otherwise `[foils]` is refused.
     fn flies_foils(&self) -> bool {
         false
@@ -112,7 +112,7 @@ pub use pid::PidSpec;
 
 impl ControllerSpec {
     /// Checks the spec against `[foils]` and builds the controller.
-    pub fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError> {
+    pub(crate) fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError> {
         let kind = self.kind();
         if !kind.flies_foils() && ctx.file.foils.is_some() {
             return Err(ConfigError::invalid(
@@ -156,13 +156,13 @@ fn reference_only(path: &Path, field: &str, mode: FeedforwardMode) -> Result<(),
 
 /// Largest magnitude of an explicit baseline gain (any unit): far beyond any stable loop on
 /// a plausible vehicle, so only a typo or an overflow is refused.
-pub const GAIN_MAX: f64 = 1e6;
+pub(crate) const GAIN_MAX: f64 = 1e6;
 /// Largest derivative-filter time constant (s): a filter slower than the command itself
 /// (lambda_c <= 10 1/s gives time constants >= 0.1 s) is no derivative.
-pub const TAU_D_MAX_S: f64 = 10.0;
+pub(crate) const TAU_D_MAX_S: f64 = 10.0;
 /// Largest bandwidth of the baselines' tuning rule (rad/s): ten times the camber servo's
 /// 0.05 s lag.
-pub const BANDWIDTH_MAX: f64 = 200.0;
+pub(crate) const BANDWIDTH_MAX: f64 = 200.0;
 
 fn invalid(path: &Path, field: &str, problem: String) -> ConfigError {
     ConfigError::invalid(path, format!("controller.{field}"), problem)

@@ -220,7 +220,7 @@ fn manifest_for(plan: &Plan, shard: Shard) -> Result<Manifest, SweepError> {
 
 /// The fingerprint every table of a sweep directory carries: of its whole manifest
 /// (the inputs' text, total, batch size and shard).
-pub fn fingerprint_of(m: &Manifest) -> String {
+pub(crate) fn fingerprint_of(m: &Manifest) -> String {
     store::fingerprint(&serde_json::to_vec(m).unwrap_or_default())
 }
 

@@ -99,7 +99,7 @@ impl crate::stats::Columns for ParquetColumns<'_> {
 }
 
 /// Appends rows to a CSV writer (header written by the caller).
-pub fn write_csv_rows<W: std::io::Write>(w: &mut csv::Writer<W>, rows: &[Row]) -> Result<(), csv::Error> {
+pub(crate) fn write_csv_rows<W: std::io::Write>(w: &mut csv::Writer<W>, rows: &[Row]) -> Result<(), csv::Error> {
     for r in rows {
         let mut rec = vec![r.id.to_string()];
         rec.extend(r.params.iter().map(|v| v.to_string()));

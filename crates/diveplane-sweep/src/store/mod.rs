@@ -18,7 +18,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 mod columns;
-pub use columns::{write_csv_rows, ParquetColumns};
+pub(crate) use columns::write_csv_rows;
+pub use columns::ParquetColumns;
 
 /// Outcome of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,7 +90,7 @@ fn store_err(path: &Path, e: impl std::fmt::Display) -> StoreError {
 }
 
 /// The column name of a parameter.
-pub fn column_name(param: &str) -> String {
+pub(crate) fn column_name(param: &str) -> String {
     param.replace('.', "_")
 }
 
@@ -170,7 +171,7 @@ impl RowDigest {
 
 /// A table's integrity record, as stored in its metadata.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Integrity {
+pub(crate) struct Integrity {
     /// The fingerprint of the sweep (and shard) that wrote it ([`fingerprint`]).
     pub fingerprint: String,
     /// Rows in the file.
@@ -190,7 +191,7 @@ pub fn fingerprint(identity: &[u8]) -> String {
 }
 
 /// Streams row groups into one Parquet file, renamed into place on `finish`.
-pub struct TableWriter {
+pub(crate) struct TableWriter {
     writer: SerializedFileWriter<std::fs::File>,
     tmp: std::path::PathBuf,
     path: std::path::PathBuf,
@@ -309,7 +310,7 @@ pub fn read_table(path: &Path, layout: &Layout) -> Result<Vec<Row>, StoreError> 
 }
 
 /// Reads a table as [`read_table`] does and also requires it to carry `fingerprint`.
-pub fn read_table_of(path: &Path, layout: &Layout, fingerprint: &str) -> Result<Vec<Row>, StoreError> {
+pub(crate) fn read_table_of(path: &Path, layout: &Layout, fingerprint: &str) -> Result<Vec<Row>, StoreError> {
     let (rows, rec) = read_checked(path, layout)?;
     same_fingerprint(path, &rec, fingerprint)?;
     Ok(rows)
@@ -410,7 +411,7 @@ fn compare_record(path: &Path, stored: &Integrity, digest: &RowDigest) -> Result
 
 /// A table read one row group at a time, for merges larger than memory: the fingerprint
 /// is checked on opening and the rows against the integrity record once the last is read.
-pub struct TableReader<'a> {
+pub(crate) struct TableReader<'a> {
     path: &'a Path,
     layout: &'a Layout,
     reader: SerializedFileReader<std::fs::File>,

@@ -136,11 +136,11 @@ fn format_roots(r: &[Complex<f64>]) -> String {
 
 /// The largest entry of A or b accepted (SI, 1/s and 1/s^2 scales): far beyond any
 /// vehicle within the plausible ranges, and far from overflow in A^4 (Cayley-Hamilton).
-pub const MAX_ENTRY: f64 = 1e12;
+pub(crate) const MAX_ENTRY: f64 = 1e12;
 
 /// Iterations allowed to the SVD and the Schur decomposition of a 4x4 matrix; they
 /// converge in tens, so this only stops a pathological input spinning forever.
-pub const MAX_ITERATIONS: usize = 10_000;
+pub(crate) const MAX_ITERATIONS: usize = 10_000;
 
 /// Runs the linear analysis of Eq. (40)-(43) on the design model; an error when the
 /// dorsal-only design does not apply (see [`analyze_plant`] for the plant alone).

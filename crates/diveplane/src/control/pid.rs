@@ -78,7 +78,7 @@ pub(crate) fn target_poles(analysis: &LinearAnalysis, bandwidth: f64) -> Result<
 }
 
 /// Ackermann's formula: the `K` with `eig(A - b K)` = `poles` (complex poles in conjugate pairs).
-pub fn place(a: &Matrix5, b: &Vector5, poles: &[Complex<f64>; 5]) -> Result<Vector5, ControlError> {
+pub(crate) fn place(a: &Matrix5, b: &Vector5, poles: &[Complex<f64>; 5]) -> Result<Vector5, ControlError> {
     // Characteristic polynomial, lowest power first.
     let mut c = [Complex::new(0.0, 0.0); 6];
     c[0] = Complex::new(1.0, 0.0);

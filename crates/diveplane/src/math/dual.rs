@@ -249,7 +249,7 @@ impl<T: Scalar> Scalar for Dual2<T> {
 }
 
 /// Lifts a point `x` to the dual point `x + ε v` (the seed of a directional derivative).
-pub fn seed<T: Scalar, const N: usize>(x: [T; N], v: [T; N]) -> [Dual<T>; N] {
+pub(crate) fn seed<T: Scalar, const N: usize>(x: [T; N], v: [T; N]) -> [Dual<T>; N] {
     std::array::from_fn(|i| Dual::new(x[i], v[i]))
 }
 

@@ -25,7 +25,7 @@ pub(crate) fn transfer_function<const N: usize>(
 }
 
 /// Drops leading (highest-power) coefficients that are negligible against the largest.
-pub fn trim(mut p: Vec<f64>) -> Vec<f64> {
+pub(crate) fn trim(mut p: Vec<f64>) -> Vec<f64> {
     let scale = p.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     while p.len() > 1 && p.last().is_some_and(|v| v.abs() <= 1e-12 * scale) {
         p.pop();
@@ -33,13 +33,9 @@ pub fn trim(mut p: Vec<f64>) -> Vec<f64> {
     p
 }
 
-/// Evaluates `p(s)` for complex `s`.
-pub fn eval(p: &[f64], s: Complex<f64>) -> Complex<f64> {
-    p.iter().rev().fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c)
-}
-
 /// All complex roots of `p` (degree >= 1), from the companion matrix.
-pub fn roots(p: &[f64]) -> Vec<Complex<f64>> {
+#[cfg(test)]
+pub(crate) fn roots(p: &[f64]) -> Vec<Complex<f64>> {
     try_roots(p, 0).unwrap_or_default()
 }
 

@@ -7,9 +7,9 @@ use crate::vehicle::CamberActuator;
 use serde::Serialize;
 
 /// Settling band as a fraction of |z*|.
-pub const SETTLING_BAND: f64 = 0.02;
+pub(crate) const SETTLING_BAND: f64 = 0.02;
 /// Window of the steady oscillation metric (s).
-pub const STEADY_WINDOW_S: f64 = 10.0;
+pub(crate) const STEADY_WINDOW_S: f64 = 10.0;
 
 /// Metrics of one run (SI unless the key says otherwise).
 #[derive(Clone, Debug, PartialEq, Serialize)]

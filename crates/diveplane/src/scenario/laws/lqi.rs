@@ -6,7 +6,7 @@ use super::{control_error, in_range, integral_max, BuildContext, BuiltController
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
 use std::path::Path;
-pub use crate::control::lqr::LqiSettings;
+pub(super) use crate::control::lqr::LqiSettings;
 use crate::control::lqr::LqiDepth;
 
 impl ControllerKind for LqiSettings {

@@ -43,6 +43,12 @@ pub const MAX_COMMAND_RATE: f64 = 10.0;
 /// resolved by the step, or the first steps diverge numerically rather than physically.
 pub const MAX_COMMAND_STEP: f64 = 0.5;
 
+/// The range of the reference governor's update period (s): faster than 10 ms it is faster
+/// than any command it shapes (lambda_c <= 10 1/s), and its camber-response table, sampled
+/// at the period over up to 120 s, stays within 12,000 values; slower than 10 s it no
+/// longer follows a manoeuvre.
+pub const GOVERNOR_PERIOD_S: (f64, f64) = (0.01, 10.0);
+
 /// The largest damping ratio zeta_r of the second-order command: beyond it the command
 /// is so slow (time constant 2 zeta / omega) that it is no manoeuvre.
 pub const MAX_ZETA: f64 = 10.0;
@@ -443,6 +449,23 @@ impl Scenario {
         let CommandSpec::FourthOrder { governor, .. } = spec else { return Ok(None) };
         let defaults = GovernorSettings::default();
         let g = governor.unwrap_or(GovernorSpec { enabled: true, margin: defaults.margin, period_s: defaults.period });
+        // Checked whether or not the governor acts: a value in a file is a value.
+        let period = g.period_s;
+        if !(GOVERNOR_PERIOD_S.0..=GOVERNOR_PERIOD_S.1).contains(&period) {
+            let (low, high) = GOVERNOR_PERIOD_S;
+            return Err(ConfigError::invalid(
+                path,
+                "command.governor.period_s",
+                format!("{} s is outside [{low}, {high}] s (10 ms already updates the target faster than any command it shapes)", crate::config::number(period)),
+            ));
+        }
+        if !(g.margin > 0.0 && g.margin <= 1.0) {
+            return Err(ConfigError::invalid(
+                path,
+                "command.governor.margin",
+                format!("{} is outside (0, 1] (a fraction of the camber limit)", crate::config::number(g.margin)),
+            ));
+        }
         let camber_max = closed_loop.camber_actuator().max();
         if !g.enabled || !camber_max.is_finite() {
             return Ok(None);
@@ -450,7 +473,6 @@ impl Scenario {
         let CommandGenerator::FourthOrder { lambda, initial_depth, target_depth } = *closed_loop.command() else {
             return Ok(None);
         };
-        let period = positive(path, "command.governor.period_s", g.period_s)?;
         let settings = GovernorSettings { margin: g.margin, period };
         // The camber response lasts about 16 / lambda_c; sample it on the governor's grid.
         let horizon = (16.0 / lambda).min(120.0);

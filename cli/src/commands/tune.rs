@@ -152,7 +152,7 @@ fn law_parameters(scenario: &Scenario) -> Result<Vec<Parameter>> {
                     diveplane::scenario::PitchSpec::AdaptivePredictive(p) => {
                         Parameter::gain("controller.pitch.c1", p.c1)
                     }
-                    diveplane::scenario::PitchSpec::Held => Parameter::gain("controller.depth.l2", d.l2),
+                    diveplane::scenario::PitchSpec::Held {} => Parameter::gain("controller.depth.l2", d.l2),
                 };
                 vec![
                     Parameter::gain("controller.depth.lambda", d.lambda),

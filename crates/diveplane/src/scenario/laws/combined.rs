@@ -51,10 +51,11 @@ pub enum DepthSpec {
 
 /// The pitch law of the combined controller.
 #[derive(Clone, Debug, Deserialize, Serialize)]
-#[serde(tag = "law", rename_all = "snake_case")]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PitchSpec {
-    /// Foils held at St*: no pitch control.
-    Held,
+    /// Foils held at St*: no pitch control (no fields: an empty struct variant, so that
+    /// extra fields are refused).
+    Held {},
     /// Eq. (34)-(38).
     AdaptivePredictive(PredictiveSettings),
 }
@@ -99,7 +100,7 @@ impl ControllerKind for CombinedSpec {
         };
         let model = PitchModel::new(ctx.nominal_model, &foils, setpoint.initial);
         let law = match &self.pitch {
-            PitchSpec::Held => ScenarioPitchLaw::Held(HeldFoils),
+            PitchSpec::Held {} => ScenarioPitchLaw::Held(HeldFoils),
             PitchSpec::AdaptivePredictive(p) => adaptive_predictive::build(path, p, &model)?,
         };
         let depth = match &self.depth {

@@ -1,6 +1,6 @@
-//! The reference governor's settings are bounded before any work: a nanosecond period once
-//! sized its camber-response table at 7 TB and aborted the process (issue 21), and values of
-//! an inactive governor went unchecked.
+//! Settings are bounded and tables strict before any work (issue 21): a nanosecond governor
+//! period once sized its camber-response table at 7 TB and aborted the process, the values of
+//! an inactive governor went unchecked, and a held pitch law ignored keys it does not have.
 
 use diveplane::scenario::Scenario;
 use std::path::PathBuf;
@@ -35,4 +35,26 @@ fn an_inactive_governor_is_checked_too() {
         assert!(e.contains(&format!("command.governor.{key}")), "{key} = {value}: {e}");
     }
     assert!(load(&[("command.governor", "{ enabled = false }")]).unwrap().closed_loop.governor().is_none());
+}
+
+/// `[controller.pitch] law = "held"` has no keys of its own; one given there was once
+/// ignored (issue 21).
+#[test]
+fn an_unknown_key_under_a_held_pitch_law_is_refused() {
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/physical/fig3_nominal.toml"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("law = \"held\""), "the physical scenarios hold the foils");
+    let dir = std::env::temp_dir().join(format!("diveplane-held-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let vehicle = path.parent().unwrap().join("../../vehicles/physical.toml");
+    let edited = text
+        .replace("law = \"held\"", "law = \"held\"\nextra = 1.0")
+        .replace("\"../../vehicles/physical.toml\"", &format!("{:?}", vehicle.display().to_string()));
+    let file = dir.join("held_extra.toml");
+    std::fs::write(&file, edited).unwrap();
+    let e = Scenario::load(&file).unwrap_err().to_string();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(e.contains("extra") && !e.contains('\n'), "{e}");
+    // The file as shipped still loads.
+    assert!(Scenario::load(&path).is_ok());
 }

@@ -5,14 +5,24 @@ mod common;
 
 use diveplane::scenario::{Integrator, Scenario};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the measuring thread counts: the test harness's own threads allocate at times of
+    // their own, which made the count differ by a few between two runs. A `const` cell with
+    // no destructor needs no allocation of its own.
+    static MEASURING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if MEASURING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -25,8 +35,10 @@ static GLOBAL: Counting = Counting;
 
 fn allocations_of_a_run(s: &Scenario) -> usize {
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let r = s.run().unwrap();
-    std::hint::black_box(&r);
+    MEASURING.with(|m| m.set(true));
+    let r = s.run();
+    MEASURING.with(|m| m.set(false));
+    std::hint::black_box(&r.unwrap());
     ALLOCATIONS.load(Ordering::Relaxed) - before
 }
 
@@ -40,5 +52,7 @@ fn no_heap_allocation_per_step() {
         let fine = allocations_of_a_run(&s);
         assert_eq!(coarse, fine, "{name}: allocations grew with the step count");
         assert!(coarse < 100, "{name}: {coarse} allocations for a whole run");
+        // Not vacuous: the counter sees the run's own buffers (its samples, its log).
+        assert!(coarse > 0, "{name}: the counter saw nothing");
     }
 }

@@ -275,10 +275,11 @@ impl Summary {
             Some(i) if i + 1 < samples.len() => Some(samples[i + 1].t),
             Some(_) => None,
         };
-        let tail: Vec<&Sample> = samples.iter().filter(|s| s.t >= last.t - STEADY_WINDOW_S).collect();
+        // The steady window and the second half are suffixes of the time-ordered samples.
+        let tail = &samples[samples.partition_point(|s| s.t < last.t - STEADY_WINDOW_S)..];
         let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.z), hi.max(s.z)));
         let max_pitch_rad = max_abs(samples, |s| s.theta);
-        let second_half: Vec<&Sample> = samples.iter().filter(|s| s.t >= 0.5 * last.t).collect();
+        let second_half = &samples[samples.partition_point(|s| s.t < 0.5 * last.t)..];
         let rms = |f: &dyn Fn(&Sample) -> f64| {
             if second_half.is_empty() {
                 0.0

@@ -24,7 +24,7 @@ use crate::control::{
 };
 use crate::disturbance::{Calm, Disturbance};
 use crate::foils::{FoilForcing, FoilPair};
-use crate::vehicle::{CamberActuator, Forcing, VehicleModel, STATE_NAMES};
+use crate::vehicle::{CamberActuator, FlowKinematics, Forcing, VehicleModel, STATE_NAMES};
 use diveplane_core::autopilot::Autopilot;
 
 mod computer;
@@ -174,12 +174,15 @@ pub struct LoopRun {
     pub outcome: Result<StepStats, SimError>,
 }
 
-struct Evaluation {
-    dx: LoopState,
+/// The law, the actuator and the disturbance at one instant: what the plant's rows and an
+/// output sample need.
+struct Control {
     command: DepthCommand,
     applied: f64,
     foil: FoilForcing,
+    /// The disturbance's load on the body, flow excitation included, and the fluid's velocity.
     disturbance: Forcing<f64>,
+    flow: Option<FlowKinematics>,
     reference: [f64; 4],
 }
 
@@ -505,12 +508,12 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         x
     }
 
-    /// The law, the actuator and the disturbance at `(t, x)`, and with `plant` also the
-    /// plant's derivative (samples and events need only the former).
-    fn evaluate(&self, t: f64, x: &LoopState, plant: bool) -> Result<Evaluation, ControlError> {
+    /// The law, the actuator and the disturbance at `(t, x)`. The rates of the law's and the
+    /// command model's states go into `dx` (the plant's rows are left to [`Self::plant_rates`]).
+    #[inline]
+    fn control(&self, t: f64, x: &LoopState, dx: &mut LoopState) -> Result<Control, ControlError> {
         let p = [x[0], x[1], x[2], x[3]];
         let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
-        let mut dx = LoopState::zeros();
         let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
         let (command, reference) = match &self.computer {
             // Between ticks the actuator holds the computer's command.
@@ -537,29 +540,40 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         } else {
             self.camber.clip(command.delta)
         };
-        let mut d = self.disturbance.at(t, p[0]);
+        let mut disturbance = self.disturbance.at(t, p[0]);
         let flow = self.disturbance.flow(t, p[0]);
         if let Some(flow) = &flow {
             // Reported as the load on the body held in the moving frame, and the fluid's
             // velocity; the plant's kinematics do not add it (docs/waves.md).
             let (heave, pitch) = self.plant.flow_excitation(flow);
-            d = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
+            let d = disturbance;
+            disturbance = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
         }
-        if plant {
-            let extra = Forcing { heave: d.heave + foil.force, pitch: d.pitch + foil.moment, zdot_fluid: d.zdot_fluid };
-            let forcing = self.plant.camber_forcing(applied, extra);
-            let pd = match &flow {
-                None => self.plant.rhs(p, forcing),
-                Some(flow) => self.plant.rhs_in_flow(p, forcing, flow),
-            };
-            dx.as_mut_slice()[..4].copy_from_slice(&pd);
-        }
-        Ok(Evaluation { dx, command, applied, foil, disturbance: d, reference })
+        Ok(Control { command, applied, foil, disturbance, flow, reference })
+    }
+
+    /// The plant's rows of the loop's derivative, under the forcing `c` gives.
+    #[inline]
+    fn plant_rates(&self, x: &LoopState, c: &Control, dx: &mut LoopState) {
+        let p = [x[0], x[1], x[2], x[3]];
+        let d = &c.disturbance;
+        let extra = Forcing { heave: d.heave + c.foil.force, pitch: d.pitch + c.foil.moment, zdot_fluid: d.zdot_fluid };
+        let forcing = self.plant.camber_forcing(c.applied, extra);
+        let pd = match &c.flow {
+            None => self.plant.rhs(p, forcing),
+            Some(flow) => self.plant.rhs_in_flow(p, forcing, flow),
+        };
+        dx.as_mut_slice()[..4].copy_from_slice(&pd);
+    }
+
+    /// [`Self::control`] alone, for samples and events (the rates it writes are dropped).
+    fn control_only(&self, t: f64, x: &LoopState) -> Result<Control, ControlError> {
+        self.control(t, x, &mut LoopState::zeros())
     }
 
     /// The output sample at time `t` and loop state `x`.
     pub fn sample(&self, t: f64, x: &LoopState) -> Result<Sample, ControlError> {
-        let ev = self.evaluate(t, x, false)?;
+        let ev = self.control_only(t, x)?;
         let (st, tip) = match &self.foils {
             Some(f) => (self.cycles.st, self.cycles.st.map(|s| f.tip_travel(s))),
             None => ([0.0; 2], [0.0; 2]),
@@ -623,7 +637,10 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
 impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedLoop<D, P, W> {
     type Fault = ControlError;
     fn rhs(&self, t: f64, x: &LoopState) -> Result<LoopState, ControlError> {
-        Ok(self.evaluate(t, x, true)?.dx)
+        let mut dx = LoopState::zeros();
+        let c = self.control(t, x, &mut dx)?;
+        self.plant_rates(x, &c, &mut dx);
+        Ok(dx)
     }
     fn dimension(&self) -> usize {
         self.len
@@ -642,7 +659,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> Monitored<MAX_STATES> for ClosedL
         self.disturbance.breached(x[0]).map(|depth| Divergence::Breached { depth })
     }
     fn actuator_at_limit(&self, t: f64, x: &LoopState) -> Option<&'static str> {
-        let ev = self.evaluate(t, x, false).ok()?;
+        let ev = self.control_only(t, x).ok()?;
         if self.camber.at_limit(ev.applied, ev.command.delta) {
             return Some("camber");
         }
@@ -665,7 +682,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> Monitored<MAX_STATES> for ClosedL
             self.computer_tick(t, x);
         }
         if self.governor.as_ref().is_some_and(|g| due(g.next_update())) {
-            let camber = self.evaluate(t, x, false)?.command.delta;
+            let camber = self.control_only(t, x)?.command.delta;
             if let Some(g) = self.governor.as_mut() {
                 g.update(camber);
             }

@@ -62,6 +62,7 @@ fn the_image_builds_the_scenarios_own_law_bit_for_bit() {
             reference: [0.3, 0.01, -0.001, 0.0],
             foil: FoilForcing::default(),
             camber_max: 0.03,
+            sin_cos_theta: None,
         };
         let (mut r1, mut r2) = ([0.0], [0.0]);
         let want = controller.command(&input, &mut r1).unwrap();

@@ -247,6 +247,7 @@ impl<L: DepthLaw, E: Estimator> Autopilot<L, E> {
             reference: input.reference,
             foil: input.foil,
             camber_max: self.camber_max_m,
+            sin_cos_theta: None,
         };
         let mut rates = [0.0; MAX_LAW_STATES];
         let command = self.law.command(&law_input, &mut rates[..n]).map_err(Fault::Law)?;

@@ -92,6 +92,9 @@ pub struct DepthInput<'a> {
     pub foil: FoilForcing,
     /// The camber actuator's magnitude limit (m); infinite when it has none.
     pub camber_max: f64,
+    /// `(sin theta, cos theta)` of `x[3]`, when the caller has computed them (the closed
+    /// loop computes them once for the law and the plant); `None` lets the law compute them.
+    pub sin_cos_theta: Option<(f64, f64)>,
 }
 
 /// One evaluation of a depth law.

@@ -217,6 +217,11 @@ impl DorsalOnlyLaw {
     /// `b* = f' Hess(phi) b + grad(phi) . J_f b` and `psi_u = grad(phi) . b`.
     /// Agrees with [`Self::lie_terms_dual`] to round-off.
     pub fn lie_terms(&self, x: [f64; 4]) -> LieTerms {
+        self.lie_terms_trig(x, crate::math::sin_cos(x[3]))
+    }
+
+    /// [`Self::lie_terms`] with `(sin theta, cos theta)` of `x[3]` given.
+    pub fn lie_terms_trig(&self, x: [f64; 4], (sn, cs): (f64, f64)) -> LieTerms {
         let k = &self.cf;
         let [c0, c1, c2, c3] = self.c_tilde;
         let [_, b1, b2, b3] = self.b;
@@ -229,7 +234,6 @@ impl DorsalOnlyLaw {
         let f_q = -2.0 * (w * s1 - q * s2);
         let g_w = -f_q;
         let g_q = -2.0 * (w * s2 - q * s3);
-        let (sn, cs) = crate::math::sin_cos(th);
         // The drift f(x).
         let heave = w * k.z_w + q * k.z_q + q * q * k.mzg - cf_f * k.k;
         let restoring = cs * k.x_gb + sn * k.z_gb;
@@ -311,7 +315,18 @@ impl DorsalOnlyLaw {
     /// The camber of Eq. (56) at state `x`, integral `∫ (xi_1 - y_r) dt`, and
     /// reference `[y_r, y_r', y_r'', y_r''']`.
     pub fn camber(&self, x: &[f64; 4], integral: f64, reference: &[f64; 4]) -> Result<DorsalOutput, LawError> {
-        let lie = self.lie_terms(*x);
+        self.camber_trig(x, crate::math::sin_cos(x[3]), integral, reference)
+    }
+
+    /// [`Self::camber`] with `(sin theta, cos theta)` of `x[3]` given.
+    pub fn camber_trig(
+        &self,
+        x: &[f64; 4],
+        sin_cos_theta: (f64, f64),
+        integral: f64,
+        reference: &[f64; 4],
+    ) -> Result<DorsalOutput, LawError> {
+        let lie = self.lie_terms_trig(*x, sin_cos_theta);
         if !(lie.b_star.abs() > self.b_star_threshold) {
             return Err(LawError::BStarTooSmall { b_star: lie.b_star, threshold: self.b_star_threshold });
         }
@@ -354,7 +369,8 @@ impl DepthLaw for DorsalOnlyLaw {
         ]
     }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
-        let out = self.camber(&input.x, input.aux[0], &input.reference)?;
+        let trig = input.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(input.x[3]));
+        let out = self.camber_trig(&input.x, trig, input.aux[0], &input.reference)?;
         let rate = out.lie.xi[0] - input.reference[0];
         // A larger integral lowers delta by k1 lambda_0 / b* per unit: hold it while the
         // camber is past its limit and integrating would push it further out.

@@ -84,12 +84,41 @@ impl PlantModel {
     /// `(cf_w, cf_q)` of the body relative to the water (the state's own `w`, `q` in calm
     /// water and in the paper's reading of the waves).
     pub fn rhs_with_crossflow<T: Scalar>(&self, x: [T; 4], forcing: Forcing<T>, cf_w: T, cf_q: T) -> [T; 4] {
-        let [_, w, q, theta] = x;
-        let (cf_force, cf_moment) = self.profile.integrals(cf_w, cf_q);
+        let crossflow = self.profile.integrals(cf_w, cf_q);
+        self.assemble(x, forcing, crossflow, x[3].sin_cos())
+    }
+
+    /// The `f64` right-hand side of [`Self::rhs_with_crossflow`] with `(sin theta, cos theta)`
+    /// given, and the crossflow integrals from the signed breadth moments `S_k = ∫ b sgn(u)
+    /// x^k dx` ([`BreadthProfile::moments`]): `∫ b u|u| = w² S_0 - 2 w q S_1 + q² S_2` and
+    /// `∫ x b u|u| = w² S_1 - 2 w q S_2 + q² S_3`. The same integrals as the Gauss rule, exact
+    /// to round-off, in about half the work; the closed loop's path.
+    pub fn rhs_moments(
+        &self,
+        x: [f64; 4],
+        forcing: Forcing<f64>,
+        cf_w: f64,
+        cf_q: f64,
+        sin_cos_theta: (f64, f64),
+    ) -> [f64; 4] {
+        let [s0, s1, s2, s3] = self.profile.moments(cf_w, cf_q);
+        let (w2, wq, q2) = (cf_w * cf_w, 2.0 * cf_w * cf_q, cf_q * cf_q);
+        let crossflow = (w2 * s0 - wq * s1 + q2 * s2, w2 * s1 - wq * s2 + q2 * s3);
+        self.assemble(x, forcing, crossflow, sin_cos_theta)
+    }
+
+    /// Eq. (5) from the crossflow integrals `(∫ b u|u|, ∫ x b u|u|)` and `(sin theta, cos theta)`.
+    fn assemble<T: Scalar>(
+        &self,
+        x: [T; 4],
+        forcing: Forcing<T>,
+        (cf_force, cf_moment): (T, T),
+        (sin_t, cos_t): (T, T),
+    ) -> [T; 4] {
+        let [_, w, q, _] = x;
         let zg = self.z_gb;
         let heave =
             w * self.z_w + q * self.z_q_net + q * q * (self.mass * zg) - cf_force * self.half_rho_cd + forcing.heave;
-        let (sin_t, cos_t) = theta.sin_cos();
         let restoring = cos_t * self.x_gb + sin_t * self.z_gb;
         let pitch = w * self.m_w + q * self.m_q_net - w * q * (self.mass * zg) + cf_moment * self.half_rho_cd
             - restoring * self.weight
@@ -130,5 +159,43 @@ impl PlantModel {
             return f64::NAN;
         }
         self.z_w * u * self.weight * self.x_gb / det
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The moment path gives the Gauss rule's right-hand side to round-off, with the root of
+    /// u = w - x q inside the hull, outside it, and at q = 0.
+    #[test]
+    fn crossflow_from_moments_matches_the_gauss_rule() {
+        let profile = BreadthProfile::from_stations(&[(-0.65, 0.02), (-0.2, 0.1), (0.4, 0.09), (0.65, 0.0)]).unwrap();
+        let m = PlantModel {
+            speed: 1.0,
+            mass: 9.4,
+            weight: 92.2,
+            x_gb: 0.001,
+            z_gb: 0.0058,
+            z_delta: 4.2,
+            m_delta: 0.0,
+            theta_max: 1.0,
+            z_w: -25.0,
+            z_q_net: 3.0,
+            m_w: 9.0,
+            m_q_net: -4.0,
+            mass_inv: [[0.05, 0.001], [0.002, 0.9]],
+            half_rho_cd: 512.0,
+            profile,
+        };
+        let forcing = Forcing { heave: 0.3, pitch: -0.1, zdot_fluid: 0.02 };
+        for (w, q, th) in [(0.05, 0.2, 0.1), (0.05, 0.01, -0.2), (-0.3, 0.0, 0.0), (0.0, -0.4, 0.3), (0.1, 0.3, 0.0)] {
+            let x = [1.0, w, q, th];
+            let gauss = m.rhs(x, forcing);
+            let moments = m.rhs_moments(x, forcing, w, q, th.sin_cos());
+            for (g, v) in gauss.iter().zip(moments) {
+                assert!((g - v).abs() <= 1e-13 * g.abs().max(1.0), "{gauss:?} {moments:?}");
+            }
+        }
     }
 }

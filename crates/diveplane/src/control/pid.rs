@@ -461,6 +461,7 @@ mod tests {
             reference: [1.0, 0.0, 0.0, 0.0],
             foil: Default::default(),
             camber_max: 1e-3,
+            sin_cos_theta: None,
         };
         let c = law.command(&input, &mut rates).unwrap();
         assert!(c.delta < -1e-3 || c.delta > 1e-3);

@@ -67,4 +67,18 @@ impl VehicleModel {
         let forcing = Forcing { zdot_fluid: 0.0, ..forcing };
         self.rhs_with_crossflow(x, forcing, x[1] - flow.w, x[2] - flow.q)
     }
+
+    /// [`Self::rhs_in_flow`] through [`PlantModel::rhs_moments`] (the closed loop's path).
+    ///
+    /// [`PlantModel::rhs_moments`]: diveplane_core::model::PlantModel::rhs_moments
+    pub fn rhs_in_flow_moments(
+        &self,
+        x: [f64; 4],
+        forcing: Forcing<f64>,
+        flow: &FlowKinematics,
+        sin_cos_theta: (f64, f64),
+    ) -> [f64; 4] {
+        let forcing = Forcing { zdot_fluid: 0.0, ..forcing };
+        self.rhs_moments(x, forcing, x[1] - flow.w, x[2] - flow.q, sin_cos_theta)
+    }
 }

@@ -184,6 +184,8 @@ struct Control {
     disturbance: Forcing<f64>,
     flow: Option<FlowKinematics>,
     reference: [f64; 4],
+    /// sin and cos of the pitch, shared by the law and the plant.
+    trig: (f64, f64),
 }
 
 impl<D: DepthLaw> ClosedLoop<D> {
@@ -513,6 +515,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     #[inline]
     fn control(&self, t: f64, x: &LoopState, dx: &mut LoopState) -> Result<Control, ControlError> {
         let p = [x[0], x[1], x[2], x[3]];
+        let trig = diveplane_core::math::sin_cos(p[3]);
         let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
         let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
         let (command, reference) = match &self.computer {
@@ -530,6 +533,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
                     reference,
                     foil,
                     camber_max: self.camber.max(),
+                    sin_cos_theta: Some(trig),
                 };
                 (self.depth.command(&input, &mut dx.as_mut_slice()[off..gov])?, reference)
             }
@@ -549,7 +553,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             let d = disturbance;
             disturbance = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
         }
-        Ok(Control { command, applied, foil, disturbance, flow, reference })
+        Ok(Control { command, applied, foil, disturbance, flow, reference, trig })
     }
 
     /// The plant's rows of the loop's derivative, under the forcing `c` gives.
@@ -560,8 +564,8 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let extra = Forcing { heave: d.heave + c.foil.force, pitch: d.pitch + c.foil.moment, zdot_fluid: d.zdot_fluid };
         let forcing = self.plant.camber_forcing(c.applied, extra);
         let pd = match &c.flow {
-            None => self.plant.rhs(p, forcing),
-            Some(flow) => self.plant.rhs_in_flow(p, forcing, flow),
+            None => self.plant.rhs_moments(p, forcing, p[1], p[2], c.trig),
+            Some(flow) => self.plant.rhs_in_flow_moments(p, forcing, flow, c.trig),
         };
         dx.as_mut_slice()[..4].copy_from_slice(&pd);
     }

@@ -186,13 +186,14 @@ impl Runner<'_> {
             Ok(s) => s,
             Err(e) => return fail(Status::Error, e.to_string()),
         };
-        match scenario.run() {
-            Ok(r) => {
-                Row { id, metrics: r.summary.values(&self.metrics), params, status: Status::Ok, message: String::new() }
+        // Metrics only: the samples stream into them and none is kept.
+        match scenario.run_summary() {
+            Ok(summary) => {
+                Row { id, metrics: summary.values(&self.metrics), params, status: Status::Ok, message: String::new() }
             }
-            Err(f) => {
-                let status = if f.error.is_divergence() { Status::Diverged } else { Status::Error };
-                fail(status, f.error.to_string())
+            Err(error) => {
+                let status = if error.is_divergence() { Status::Diverged } else { Status::Error };
+                fail(status, error.to_string())
             }
         }
     }

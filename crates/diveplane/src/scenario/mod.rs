@@ -15,7 +15,7 @@ pub use laws::{
     CascadedPidSpec, CombinedSpec, ControllerSpec, DepthSpec, DorsalOnlySpec, PidSpec, PitchSpec, ScenarioDepthLaw,
     ScenarioPitchLaw, SceneLaw, SwitchingSpec,
 };
-pub use metrics::{ActuatorMetrics, CombinedMetrics, Summary, VehicleComputerMetrics};
+pub use metrics::{ActuatorMetrics, CombinedMetrics, SampleMetrics, Summary, VehicleComputerMetrics};
 
 use crate::analysis::{analyze_plant, LinearAnalysis};
 use crate::config::{load_toml, resolve_beside, ConfigError};
@@ -24,7 +24,7 @@ use crate::control::{CommandGenerator, GovernorSettings, HeldFoils, ReferenceGov
 use crate::disturbance::Disturbances;
 use crate::sim::sampled::TickRecord;
 use crate::sim::{ClosedLoop, CycleLog, DormandPrince, PitchSetpoint, Rk4, Sample, Sampling, SimError};
-use crate::sim::{StepStats, Tolerances};
+use crate::sim::{LoopRun, StepStats, Stepper, Tolerances, MAX_STATES};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use laws::control_error;
 use std::path::{Path, PathBuf};
@@ -542,35 +542,63 @@ impl Scenario {
 
     /// Simulates the scenario.
     pub fn run(&self) -> Result<RunResult, RunFailure> {
-        let target = self.target_depth();
-        let run = match self.integrator {
-            Integrator::Rk4 { step } => self.closed_loop.run(Rk4::new(step), self.initial, self.sampling),
-            Integrator::Dopri5(tol) => self.closed_loop.run(DormandPrince::new(tol), self.initial, self.sampling),
-        };
+        let run = self.loop_run(None);
         match run.outcome {
             Ok(stats) => {
-                let mut summary = Summary::from_samples(&run.samples, target, stats);
-                if self.closed_loop.foils().is_some() {
-                    summary.combined =
-                        Some(CombinedMetrics::new(&run.samples, &run.cycles, run.clip_count, run.estimate_max_abs));
-                }
-                summary.actuators = ActuatorMetrics::new(&run.samples, &run.cycles, self.closed_loop.camber_actuator());
-                if let (Some(vc), Some(period)) = (&self.file.vehicle_computer, self.closed_loop.control_period()) {
-                    let sensors = self.closed_loop.sensor_suite_name().unwrap_or("ideal").to_string();
-                    let estimator = self.closed_loop.estimator_name().unwrap_or_default();
-                    summary.vehicle_computer = Some(VehicleComputerMetrics::new(
-                        &run.ticks,
-                        &run.samples,
-                        &run.cycles,
-                        (period, vc.delay_samples, &sensors, estimator),
-                        self.closed_loop.camber_actuator().max(),
-                    ));
-                }
+                let metrics = SampleMetrics::of(&run.samples, self.target_depth());
+                let summary = self.summary(&metrics, &run, stats);
                 Ok(RunResult { samples: run.samples, cycles: run.cycles, ticks: run.ticks, stats, summary })
             }
             Err(error) => {
                 Err(RunFailure { error: Box::new(error), partial: run.samples, cycles: run.cycles, ticks: run.ticks })
             }
         }
+    }
+
+    /// Simulates the scenario for its metrics alone: the samples go into the metrics as the
+    /// loop produces them, and none is kept (what a sweep runs). The summary is [`Self::run`]'s,
+    /// to the bit.
+    pub fn run_summary(&self) -> Result<Summary, Box<SimError>> {
+        let n = self.sampling.count();
+        let mut metrics = SampleMetrics::new(self.target_depth(), self.sampling.time(n.saturating_sub(1)));
+        let run = self.loop_run(Some(&mut metrics));
+        match run.outcome {
+            Ok(stats) => Ok(self.summary(&metrics, &run, stats)),
+            Err(error) => Err(Box::new(error)),
+        }
+    }
+
+    /// One run with this scenario's integrator: samples kept, or fed to `metrics`.
+    fn loop_run(&self, metrics: Option<&mut SampleMetrics>) -> LoopRun {
+        fn go<St: Stepper<MAX_STATES>>(s: &Scenario, st: St, metrics: Option<&mut SampleMetrics>) -> LoopRun {
+            match metrics {
+                None => s.closed_loop.run(st, s.initial, s.sampling),
+                Some(m) => s.closed_loop.run_observed(st, s.initial, s.sampling, |x| m.push(x)),
+            }
+        }
+        match self.integrator {
+            Integrator::Rk4 { step } => go(self, Rk4::new(step), metrics),
+            Integrator::Dopri5(tol) => go(self, DormandPrince::new(tol), metrics),
+        }
+    }
+
+    /// The summary from the sample metrics and the run's cycles, ticks and counters.
+    fn summary(&self, metrics: &SampleMetrics, run: &LoopRun, stats: StepStats) -> Summary {
+        let mut summary = metrics.summary(stats);
+        if self.closed_loop.foils().is_some() {
+            summary.combined = Some(metrics.combined(&run.cycles, run.clip_count, run.estimate_max_abs));
+        }
+        summary.actuators = metrics.actuators(&run.cycles, self.closed_loop.camber_actuator());
+        if let (Some(vc), Some(period)) = (&self.file.vehicle_computer, self.closed_loop.control_period()) {
+            let sensors = self.closed_loop.sensor_suite_name().unwrap_or("ideal").to_string();
+            let estimator = self.closed_loop.estimator_name().unwrap_or_default();
+            summary.vehicle_computer = Some(metrics.vehicle_computer(
+                &run.ticks,
+                &run.cycles,
+                (period, vc.delay_samples, &sensors, estimator),
+                self.closed_loop.camber_actuator().max(),
+            ));
+        }
+        summary
     }
 }

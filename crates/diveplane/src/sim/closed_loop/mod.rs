@@ -612,23 +612,40 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     where
         Self: Clone,
     {
+        let mut samples = Vec::with_capacity(sampling.count());
+        let mut run = self.run_observed(stepper, initial, sampling, |s| samples.push(*s));
+        run.samples = samples;
+        run
+    }
+
+    /// [`Self::run`] handing each output sample to `observe`, in time order, instead of
+    /// keeping it (the run's `samples` stay empty): what a sweep that needs only metrics runs.
+    pub fn run_observed<St: Stepper<MAX_STATES>>(
+        &self,
+        stepper: St,
+        initial: [f64; 4],
+        sampling: Sampling,
+        mut observe: impl FnMut(&Sample),
+    ) -> LoopRun
+    where
+        Self: Clone,
+    {
         let x0 = self.initial_state(initial);
         let off = self.offset();
         let estimates: Vec<usize> =
             if self.computer.is_some() { Vec::new() } else { self.depth.adapted().iter().map(|&i| off + i).collect() };
-        let mut samples = Vec::with_capacity(sampling.count());
         let mut estimates_max = 0.0f64;
         let mut sys = self.clone();
         sys.reset_computer(initial);
         let (sys, outcome) = integrate(sys, stepper, x0, sampling, |sys, t, x| {
             estimates_max = estimates.iter().fold(estimates_max, |m, &i| m.max(x[i].abs()));
-            samples.push(sys.sample(t, x)?);
+            observe(&sys.sample(t, x)?);
             Ok(())
         });
         let rho_max = sys.cycles.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
         let (ticks, computer_max) = sys.computer.map_or((Vec::new(), 0.0), |c| (c.log, c.adapted_max));
         LoopRun {
-            samples,
+            samples: Vec::new(),
             clip_count: sys.cycles.clip_count,
             cycles: sys.cycles.log,
             estimate_max_abs: estimates_max.max(rho_max).max(computer_max),

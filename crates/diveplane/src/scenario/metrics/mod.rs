@@ -3,8 +3,11 @@
 //! settling time, final depth and steady depth oscillation.
 
 use crate::sim::{CycleLog, Sample, StepStats};
+
+mod stream;
 use crate::vehicle::CamberActuator;
 use serde::Serialize;
+pub use stream::SampleMetrics;
 
 /// Settling band as a fraction of |z*|.
 pub(crate) const SETTLING_BAND: f64 = 0.02;
@@ -109,36 +112,7 @@ impl VehicleComputerMetrics {
         setup: (f64, usize, &str, &str),
         camber_max: f64,
     ) -> Self {
-        let (period, delay, sensors, estimator) = setup;
-        let n = ticks.len().max(1) as f64;
-        let commands = ticks.iter().map(|t| t.camber_command_m);
-        let camber_rms_m = (commands.clone().map(|c| c * c).sum::<f64>() / n).sqrt();
-        let camber_total_variation_m =
-            ticks.windows(2).map(|w| (w[1].camber_command_m - w[0].camber_command_m).abs()).sum();
-        let camber_command_peak_m = commands.clone().fold(0.0f64, |m, c| m.max(c.abs()));
-        let past = commands.filter(|c| c.abs() > camber_max).count();
-        let sample_dt = if samples.len() > 1 { samples[1].t - samples[0].t } else { 0.0 };
-        let at_limit = samples.iter().filter(|s| s.camber_at_limit).count();
-        let cycle_period = if cycles.len() > 1 { cycles[1].t - cycles[0].t } else { 0.0 };
-        let clipped = cycles.iter().filter(|c| c.clipped).count();
-        let rms = |i: usize| (ticks.iter().map(|t| (t.estimate.x[i] - t.truth[i]).powi(2)).sum::<f64>() / n).sqrt();
-        Self {
-            control_period_s: period,
-            control_delay_samples: delay,
-            sensors: sensors.to_string(),
-            estimator: estimator.to_string(),
-            camber_rms_m,
-            camber_total_variation_m,
-            camber_command_peak_m,
-            time_commanded_past_camber_limit_s: past as f64 * period,
-            time_at_camber_limit_s: at_limit as f64 * sample_dt,
-            time_at_foil_limit_s: clipped as f64 * cycle_period,
-            estimation_rms_z_m: rms(0),
-            estimation_rms_w_m_s: rms(1),
-            estimation_rms_q_rad_s: rms(2),
-            estimation_rms_theta_rad: rms(3),
-            faulted_ticks: ticks.iter().filter(|t| t.fault != 0).count(),
-        }
+        SampleMetrics::of(samples, 0.0).vehicle_computer(ticks, cycles, setup, camber_max)
     }
 }
 
@@ -184,27 +158,7 @@ impl ActuatorMetrics {
     /// From the samples and cycles; None when neither the camber nor the foils have limits
     /// that could bind (so the paper's unlimited runs keep their summary).
     pub fn new(samples: &[Sample], cycles: &[CycleLog], camber: &CamberActuator) -> Option<Self> {
-        if !camber.is_limited() {
-            return None;
-        }
-        let (hits, entered) = entries(samples.iter().map(|s| s.camber_at_limit));
-        let (foil_hits, foil_entered) = entries(cycles.iter().map(|c| c.clipped));
-        let has_cycles = !cycles.is_empty();
-        Some(Self {
-            camber_max_m: camber.max().is_finite().then(|| camber.max()),
-            camber_rate_max_m_s: camber.rate_max().is_finite().then(|| camber.rate_max()),
-            camber_limit_fraction: if samples.is_empty() { 0.0 } else { hits as f64 / samples.len() as f64 },
-            camber_limit_entries: entered,
-            foil_limit_fraction: has_cycles.then(|| foil_hits as f64 / cycles.len() as f64),
-            foil_limit_entries: has_cycles.then_some(foil_entered),
-            max_camber_command_m: max_abs(samples, |s| s.delta_cmd),
-            max_depth_error_to_command_m: max_abs(samples, |s| s.z - s.y_cmd),
-            max_command_lag_m: max_abs(samples, |s| s.y_r - s.y_cmd),
-            max_depth_error_second_half_m: {
-                let half = 0.5 * samples.last().map_or(0.0, |s| s.t);
-                samples.iter().filter(|s| s.t >= half).map(|s| (s.z - s.y_cmd).abs()).fold(0.0, f64::max)
-            },
-        })
+        SampleMetrics::of(samples, 0.0).actuators(cycles, camber)
     }
 }
 
@@ -235,87 +189,14 @@ pub struct CombinedMetrics {
 impl CombinedMetrics {
     /// From the samples, the per-cycle log, and the loop's counters.
     pub fn new(samples: &[Sample], cycles: &[CycleLog], clip_count: usize, estimate_max_abs: f64) -> Self {
-        let st = samples.iter().flat_map(|s| s.st);
-        let (lo, hi) = st.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
-        let errors: Vec<f64> = cycles.iter().filter_map(|c| c.prediction_error.map(f64::abs)).collect();
-        let quarter = errors.len() / 4;
-        let t_end = samples.last().map_or(0.0, |s| s.t);
-        let tail: Vec<f64> = cycles.iter().filter(|c| c.t >= t_end - STEADY_WINDOW_S).map(|c| c.theta_err).collect();
-        let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-        Self {
-            strouhal_min: lo,
-            strouhal_max: hi,
-            clip_count,
-            estimate_max_abs,
-            cycles: cycles.len(),
-            strouhal_effort_s: integral(samples, |s| s.st[0] * s.st[0] + s.st[1] * s.st[1]),
-            steady_pitch_offset_sampled_deg: mean(&tail).map(f64::to_degrees),
-            prediction_error_first_quarter_rad: mean(&errors[..quarter]),
-            prediction_error_last_quarter_rad: mean(&errors[errors.len() - quarter..]),
-        }
+        SampleMetrics::of(samples, 0.0).combined(cycles, clip_count, estimate_max_abs)
     }
-}
-
-/// Trapezoidal integral of `f` over the samples.
-fn integral(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
-    samples.windows(2).map(|w| 0.5 * (f(&w[0]) + f(&w[1])) * (w[1].t - w[0].t)).sum()
-}
-
-fn max_abs(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
-    samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
 }
 
 impl Summary {
     /// Computes the metrics from samples of a run towards `target_depth`.
     pub fn from_samples(samples: &[Sample], target_depth: f64, stats: StepStats) -> Self {
-        let last = samples.last().copied().unwrap_or_default();
-        let band = SETTLING_BAND * target_depth.abs();
-        let settling_time_s = match samples.iter().rposition(|s| (s.z - target_depth).abs() > band) {
-            None => Some(samples.first().map_or(0.0, |s| s.t)),
-            Some(i) if i + 1 < samples.len() => Some(samples[i + 1].t),
-            Some(_) => None,
-        };
-        // The steady window and the second half are suffixes of the time-ordered samples.
-        let tail = &samples[samples.partition_point(|s| s.t < last.t - STEADY_WINDOW_S)..];
-        let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s.z), hi.max(s.z)));
-        let max_pitch_rad = max_abs(samples, |s| s.theta);
-        let second_half = &samples[samples.partition_point(|s| s.t < 0.5 * last.t)..];
-        let rms = |f: &dyn Fn(&Sample) -> f64| {
-            if second_half.is_empty() {
-                0.0
-            } else {
-                (second_half.iter().map(|s| f(s).powi(2)).sum::<f64>() / second_half.len() as f64).sqrt()
-            }
-        };
-        let max_camber_m = max_abs(samples, |s| s.delta);
-        Self {
-            max_depth_error_m: max_abs(samples, |s| s.z - s.y_r),
-            max_output_error_m: max_abs(samples, |s| s.z_a - s.y_r),
-            max_camber_m,
-            max_camber_mm: max_camber_m * 1e3,
-            max_pitch_deg: max_pitch_rad.to_degrees(),
-            max_pitch_rad,
-            settling_time_s,
-            final_depth_m: last.z,
-            steady_depth_oscillation_pp_m: if tail.is_empty() { 0.0 } else { hi - lo },
-            steady_pitch_amplitude_deg: tail.iter().map(|s| s.theta.abs()).fold(0.0, f64::max).to_degrees(),
-            steady_pitch_offset_deg: if tail.is_empty() {
-                0.0
-            } else {
-                (tail.iter().map(|s| s.theta - s.theta_star).sum::<f64>() / tail.len() as f64).to_degrees()
-            },
-            pitch_rms_after_deg: rms(&|s| s.theta - s.theta_star).to_degrees(),
-            depth_rms_after_m: rms(&|s| s.z - s.y_r),
-            camber_effort_m2_s: integral(samples, |s| s.delta * s.delta),
-            target_depth_m: target_depth,
-            duration_s: last.t,
-            rhs_evals: stats.rhs_evals,
-            steps_accepted: stats.accepted,
-            steps_rejected: stats.rejected,
-            combined: None,
-            actuators: None,
-            vehicle_computer: None,
-        }
+        SampleMetrics::of(samples, target_depth).summary(stats)
     }
 
     /// The physical metrics of the paper-scenario report, in order.

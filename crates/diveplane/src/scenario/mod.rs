@@ -97,6 +97,16 @@ pub struct Scenario {
     pub warnings: Vec<String>,
 }
 
+/// What a run keeps of its output samples.
+enum Outputs<'a> {
+    /// Every sample.
+    Samples,
+    /// None: they go into the metrics.
+    Metrics(&'a mut SampleMetrics),
+    /// The plant state at each output time.
+    States(&'a mut Vec<(f64, [f64; 4])>),
+}
+
 /// The result of one run.
 #[derive(Clone, Debug)]
 pub struct RunResult {
@@ -542,7 +552,7 @@ impl Scenario {
 
     /// Simulates the scenario.
     pub fn run(&self) -> Result<RunResult, RunFailure> {
-        let run = self.loop_run(None);
+        let run = self.loop_run(Outputs::Samples);
         match run.outcome {
             Ok(stats) => {
                 let metrics = SampleMetrics::of(&run.samples, self.target_depth());
@@ -561,24 +571,35 @@ impl Scenario {
     pub fn run_summary(&self) -> Result<Summary, Box<SimError>> {
         let n = self.sampling.count();
         let mut metrics = SampleMetrics::new(self.target_depth(), self.sampling.time(n.saturating_sub(1)));
-        let run = self.loop_run(Some(&mut metrics));
+        let run = self.loop_run(Outputs::Metrics(&mut metrics));
         match run.outcome {
             Ok(stats) => Ok(self.summary(&metrics, &run, stats)),
             Err(error) => Err(Box::new(error)),
         }
     }
 
-    /// One run with this scenario's integrator: samples kept, or fed to `metrics`.
-    fn loop_run(&self, metrics: Option<&mut SampleMetrics>) -> LoopRun {
-        fn go<St: Stepper<MAX_STATES>>(s: &Scenario, st: St, metrics: Option<&mut SampleMetrics>) -> LoopRun {
-            match metrics {
-                None => s.closed_loop.run(st, s.initial, s.sampling),
-                Some(m) => s.closed_loop.run_observed(st, s.initial, s.sampling, |x| m.push(x)),
+    /// Simulates the scenario for the plant state alone, `(t, [z, w, q, theta])` at each
+    /// output time, with the counters: the law is not evaluated at the samples, and there
+    /// are no metrics.
+    pub fn run_states(&self) -> Result<(Vec<(f64, [f64; 4])>, StepStats), Box<SimError>> {
+        let mut states = Vec::with_capacity(self.sampling.count());
+        let run = self.loop_run(Outputs::States(&mut states));
+        run.outcome.map(|stats| (states, stats)).map_err(Box::new)
+    }
+
+    /// One run with this scenario's integrator.
+    fn loop_run(&self, outputs: Outputs) -> LoopRun {
+        fn go<St: Stepper<MAX_STATES>>(s: &Scenario, st: St, outputs: Outputs) -> LoopRun {
+            let (l, x0, grid) = (&s.closed_loop, s.initial, s.sampling);
+            match outputs {
+                Outputs::Samples => l.run(st, x0, grid),
+                Outputs::Metrics(m) => l.run_observed(st, x0, grid, |x| m.push(x)),
+                Outputs::States(v) => l.run_states(st, x0, grid, |t, x| v.push((t, x))),
             }
         }
         match self.integrator {
-            Integrator::Rk4 { step } => go(self, Rk4::new(step), metrics),
-            Integrator::Dopri5(tol) => go(self, DormandPrince::new(tol), metrics),
+            Integrator::Rk4 { step } => go(self, Rk4::new(step), outputs),
+            Integrator::Dopri5(tol) => go(self, DormandPrince::new(tol), outputs),
         }
     }
 

@@ -22,7 +22,12 @@ pub struct SampleMetrics {
     count: usize,
     first_t: f64,
     second_t: Option<f64>,
-    last: Sample,
+    /// The latest sample's time, depth, delta², St_1² + St_2² and limit flag.
+    last_t: f64,
+    last_z: f64,
+    last_delta_sq: f64,
+    last_st_sq: f64,
+    last_at_limit: bool,
     max_depth_error: f64,
     max_output_error: f64,
     max_camber: f64,
@@ -63,7 +68,11 @@ impl SampleMetrics {
             count: 0,
             first_t: 0.0,
             second_t: None,
-            last: Sample::default(),
+            last_t: 0.0,
+            last_z: 0.0,
+            last_delta_sq: 0.0,
+            last_st_sq: 0.0,
+            last_at_limit: false,
             max_depth_error: 0.0,
             max_output_error: 0.0,
             max_camber: 0.0,
@@ -101,14 +110,13 @@ impl SampleMetrics {
 
     /// Adds the next sample.
     pub fn push(&mut self, s: &Sample) {
-        let prev = (self.count > 0).then_some(self.last);
+        let first = self.count == 0;
         match self.count {
             0 => self.first_t = s.t,
             1 => self.second_t = Some(s.t),
             _ => {}
         }
         self.count += 1;
-        self.last = *s;
         let max_abs = |m: &mut f64, v: f64| *m = m.max(v.abs());
         max_abs(&mut self.max_depth_error, s.z - s.y_r);
         max_abs(&mut self.max_output_error, s.z_a - s.y_r);
@@ -142,13 +150,17 @@ impl SampleMetrics {
         for v in s.st {
             (self.st_lo, self.st_hi) = (self.st_lo.min(v), self.st_hi.max(v));
         }
-        if let Some(p) = prev {
-            let trapezoid = |f: &dyn Fn(&Sample) -> f64| 0.5 * (f(&p) + f(s)) * (s.t - p.t);
-            self.camber_effort += trapezoid(&|s| s.delta * s.delta);
-            self.strouhal_effort += trapezoid(&|s| s.st[0] * s.st[0] + s.st[1] * s.st[1]);
+        let delta_sq = s.delta * s.delta;
+        let st_sq = s.st[0] * s.st[0] + s.st[1] * s.st[1];
+        if !first {
+            let dt = s.t - self.last_t;
+            self.camber_effort += 0.5 * (self.last_delta_sq + delta_sq) * dt;
+            self.strouhal_effort += 0.5 * (self.last_st_sq + st_sq) * dt;
         }
         self.limit_hits += usize::from(s.camber_at_limit);
-        self.limit_entries += usize::from(s.camber_at_limit && !prev.is_some_and(|p| p.camber_at_limit));
+        self.limit_entries += usize::from(s.camber_at_limit && (first || !self.last_at_limit));
+        (self.last_t, self.last_z, self.last_delta_sq, self.last_st_sq) = (s.t, s.z, delta_sq, st_sq);
+        self.last_at_limit = s.camber_at_limit;
     }
 
     /// The summary of the samples fed, with the integrator's counters.
@@ -164,7 +176,7 @@ impl SampleMetrics {
             max_pitch_deg: self.max_pitch.to_degrees(),
             max_pitch_rad: self.max_pitch,
             settling_time_s,
-            final_depth_m: self.last.z,
+            final_depth_m: self.last_z,
             steady_depth_oscillation_pp_m: if steady { self.steady_hi - self.steady_lo } else { 0.0 },
             steady_pitch_amplitude_deg: self.steady_pitch_max.to_degrees(),
             steady_pitch_offset_deg: if steady {
@@ -176,7 +188,7 @@ impl SampleMetrics {
             depth_rms_after_m: mean_sq(self.half_depth_sq),
             camber_effort_m2_s: self.camber_effort,
             target_depth_m: self.target,
-            duration_s: self.last.t,
+            duration_s: self.last_t,
             rhs_evals: stats.rhs_evals,
             steps_accepted: stats.accepted,
             steps_rejected: stats.rejected,
@@ -213,7 +225,7 @@ impl SampleMetrics {
     pub fn combined(&self, cycles: &[CycleLog], clip_count: usize, estimate_max_abs: f64) -> CombinedMetrics {
         let errors: Vec<f64> = cycles.iter().filter_map(|c| c.prediction_error.map(f64::abs)).collect();
         let quarter = errors.len() / 4;
-        let t_end = self.last.t;
+        let t_end = self.last_t;
         let tail: Vec<f64> = cycles.iter().filter(|c| c.t >= t_end - STEADY_WINDOW_S).map(|c| c.theta_err).collect();
         let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
         CombinedMetrics {

@@ -630,6 +630,41 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     where
         Self: Clone,
     {
+        self.run_sampled(stepper, initial, sampling, |sys, t, x| {
+            observe(&sys.sample(t, x)?);
+            Ok(())
+        })
+    }
+
+    /// [`Self::run`] giving only the plant state `(t, [z, w, q, theta])` at each output time:
+    /// the law is not evaluated again at the samples (what a benchmark against a loop that
+    /// records only the state, or a user who needs only the trajectory, runs).
+    pub fn run_states<St: Stepper<MAX_STATES>>(
+        &self,
+        stepper: St,
+        initial: [f64; 4],
+        sampling: Sampling,
+        mut observe: impl FnMut(f64, [f64; 4]),
+    ) -> LoopRun
+    where
+        Self: Clone,
+    {
+        self.run_sampled(stepper, initial, sampling, |_, t, x| {
+            observe(t, [x[0], x[1], x[2], x[3]]);
+            Ok(())
+        })
+    }
+
+    fn run_sampled<St: Stepper<MAX_STATES>>(
+        &self,
+        stepper: St,
+        initial: [f64; 4],
+        sampling: Sampling,
+        mut at_sample: impl FnMut(&Self, f64, &LoopState) -> Result<(), ControlError>,
+    ) -> LoopRun
+    where
+        Self: Clone,
+    {
         let x0 = self.initial_state(initial);
         let off = self.offset();
         let estimates: Vec<usize> =
@@ -639,8 +674,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         sys.reset_computer(initial);
         let (sys, outcome) = integrate(sys, stepper, x0, sampling, |sys, t, x| {
             estimates_max = estimates.iter().fold(estimates_max, |m, &i| m.max(x[i].abs()));
-            observe(&sys.sample(t, x)?);
-            Ok(())
+            at_sample(sys, t, x)
         });
         let rho_max = sys.cycles.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
         let (ticks, computer_max) = sys.computer.map_or((Vec::new(), 0.0), |c| (c.log, c.adapted_max));

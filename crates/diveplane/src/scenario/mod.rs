@@ -97,6 +97,9 @@ pub struct Scenario {
     pub warnings: Vec<String>,
 }
 
+/// The plant state `(t, [z, w, q, theta])` at one output time (s; m, m/s, rad/s, rad).
+pub type PlantSample = (f64, [f64; 4]);
+
 /// What a run keeps of its output samples.
 enum Outputs<'a> {
     /// Every sample.
@@ -104,7 +107,7 @@ enum Outputs<'a> {
     /// None: they go into the metrics.
     Metrics(&'a mut SampleMetrics),
     /// The plant state at each output time.
-    States(&'a mut Vec<(f64, [f64; 4])>),
+    States(&'a mut Vec<PlantSample>),
 }
 
 /// The result of one run.
@@ -581,7 +584,7 @@ impl Scenario {
     /// Simulates the scenario for the plant state alone, `(t, [z, w, q, theta])` at each
     /// output time, with the counters: the law is not evaluated at the samples, and there
     /// are no metrics.
-    pub fn run_states(&self) -> Result<(Vec<(f64, [f64; 4])>, StepStats), Box<SimError>> {
+    pub fn run_states(&self) -> Result<(Vec<PlantSample>, StepStats), Box<SimError>> {
         let mut states = Vec::with_capacity(self.sampling.count());
         let run = self.loop_run(Outputs::States(&mut states));
         run.outcome.map(|stats| (states, stats)).map_err(Box::new)

@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the hot path: one right-hand-side evaluation, one
-//! controller evaluation, a whole fig3_nominal run (RK4 and Dormand-Prince), and the
-//! bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
+//! controller evaluation, a whole fig3_nominal run (RK4 and Dormand-Prince; with every
+//! output, metrics only, and the state only), and the bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use diveplane::control::DorsalOnlyController;
@@ -40,6 +40,10 @@ fn whole_runs(c: &mut Criterion) {
     let mut dp = fig3();
     dp.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() });
     g.bench_function("dopri5_rtol1e-8", |b| b.iter(|| dp.run().expect("runs")));
+    // The same run for its metrics alone (a sweep's path: no samples kept), and for the
+    // plant state alone (the law is not evaluated at the samples).
+    g.bench_function("dopri5_rtol1e-8_summary", |b| b.iter(|| dp.run_summary().expect("runs")));
+    g.bench_function("dopri5_rtol1e-8_states", |b| b.iter(|| dp.run_states().expect("runs")));
     g.finish();
 }
 

@@ -148,3 +148,28 @@ fn a_law_with_too_many_states_is_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A sweep's run (metrics streamed, no samples kept) gives `run`'s summary to the bit, and the
+/// state-only run gives `run`'s states on the same grid with the same counters: on the wave
+/// run (Dormand-Prince) and on a limited, lagged actuator with foils (RK4).
+#[test]
+fn streamed_metrics_and_state_runs_match_the_full_run() {
+    for s in [
+        Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap(),
+        Scenario::load(&common::root().join("scenarios/physical/waves_depth_change.toml")).unwrap(),
+    ] {
+        let full = s.run().unwrap();
+        let streamed = s.run_summary().unwrap();
+        let bits = |v: &diveplane::scenario::Summary| serde_json::to_string(v).unwrap();
+        assert_eq!(bits(&streamed), bits(&full.summary));
+        let (states, stats) = s.run_states().unwrap();
+        assert_eq!(stats, full.stats);
+        assert_eq!(states.len(), full.samples.len());
+        for ((t, x), smp) in states.iter().zip(&full.samples) {
+            assert_eq!(
+                (t.to_bits(), x.map(f64::to_bits)),
+                (smp.t.to_bits(), [smp.z, smp.w, smp.q, smp.theta].map(f64::to_bits))
+            );
+        }
+    }
+}

@@ -48,10 +48,23 @@ pub struct Step<const N: usize> {
     pub x: SVector<f64, N>,
     /// f(t, x) at the new point.
     pub f: SVector<f64, N>,
-    /// The method's own continuous extension over the step, when it has one
-    /// (Dormand-Prince: fourth order, Hairer, Norsett & Wanner 1993, II.6); otherwise
-    /// samples use cubic Hermite interpolation.
-    pub dense: Option<[SVector<f64, N>; 5]>,
+    /// The method's own continuous extension over the step, or cubic Hermite interpolation.
+    pub dense: Dense<N>,
+}
+
+/// A step's continuous extension.
+#[derive(Clone, Copy, Debug)]
+pub enum Dense<const N: usize> {
+    /// None of its own: cubic Hermite interpolation between the step's ends.
+    Hermite,
+    /// Dormand-Prince's fourth-order extension (Hairer, Norsett & Wanner 1993, II.6): the
+    /// `rcont` of Hairer's DOPRI5 over the `n` live components.
+    Dopri5 {
+        /// Live components.
+        n: usize,
+        /// Coefficients.
+        r: [SVector<f64, N>; 5],
+    },
 }
 
 impl<const N: usize> Step<N> {
@@ -59,16 +72,20 @@ impl<const N: usize> Step<N> {
     /// derivative `f0`.
     pub fn interpolate(&self, t0: f64, x0: &SVector<f64, N>, f0: &SVector<f64, N>, ts: f64) -> SVector<f64, N> {
         match &self.dense {
-            Some([r1, r2, r3, r4, r5]) => {
+            Dense::Dopri5 { n, r: [r1, r2, r3, r4, r5] } => {
                 let h = self.t - t0;
                 if h == 0.0 {
                     return self.x;
                 }
                 let th = (ts - t0) / h;
                 let th1 = 1.0 - th;
-                r1 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+                let mut out = SVector::<f64, N>::zeros();
+                for i in 0..span::<N>(*n) {
+                    out[i] = r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th;
+                }
+                out
             }
-            None => hermite(t0, x0, f0, self, ts),
+            Dense::Hermite => hermite(t0, x0, f0, self, ts),
         }
     }
 }
@@ -122,6 +139,102 @@ fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
     }
 }
 
+/// The live components of `v`.
+#[inline(always)]
+fn live<const N: usize>(v: &SVector<f64, N>, n: usize) -> &[f64] {
+    &v.as_slice()[..n]
+}
+
+#[inline(always)]
+fn live_mut<const N: usize>(v: &mut SVector<f64, N>, n: usize) -> &mut [f64] {
+    &mut v.as_mut_slice()[..n]
+}
+
+/// Lanes per block of the stage sums (an SSE2 register of f64).
+const W: usize = 2;
+
+/// The components the stage sums run over: the `n` live ones rounded up to whole blocks. The
+/// extra ones are zero in every input, so the same expression leaves them the zero they hold.
+#[inline(always)]
+fn span<const N: usize>(n: usize) -> usize {
+    (n.div_ceil(W) * W).min(N)
+}
+
+/// `base + (k[0] * a[0] + k[1] * a[1] + ...) * h` (or without `base`) over the live components,
+/// summed left to right as nalgebra sums `k1 * A1 + k2 * A2 + ...`, so results are
+/// bit-identical to the whole-vector expression while skipping the dead components and the
+/// temporaries. Components are taken in fixed blocks of `W` so that they vectorise.
+#[inline(always)]
+fn combine<const N: usize, const M: usize>(
+    n: usize,
+    base: Option<&SVector<f64, N>>,
+    k: [&SVector<f64, N>; M],
+    a: [f64; M],
+    h: f64,
+) -> SVector<f64, N> {
+    let mut out = SVector::zeros();
+    let m = span::<N>(n);
+    let lane = |i: usize| {
+        let mut s = k[0][i] * a[0];
+        for j in 1..M {
+            s += k[j][i] * a[j];
+        }
+        match base {
+            Some(x) => x[i] + s * h,
+            None => s * h,
+        }
+    };
+    let blocks = m / W;
+    for b in 0..blocks {
+        let i0 = b * W;
+        let mut acc = [0.0; W];
+        for (j, kj) in k.iter().enumerate() {
+            let kb: &[f64; W] = kj.as_slice()[i0..i0 + W].try_into().expect("block");
+            for l in 0..W {
+                if j == 0 {
+                    acc[l] = kb[l] * a[0];
+                } else {
+                    acc[l] += kb[l] * a[j];
+                }
+            }
+        }
+        for l in 0..W {
+            out[i0 + l] = match base {
+                Some(x) => x[i0 + l] + acc[l] * h,
+                None => acc[l] * h,
+            };
+        }
+    }
+    for i in blocks * W..m {
+        out[i] = lane(i);
+    }
+    out
+}
+
+/// `(k[0] * a[0] + ...) * h` over the live components, as [`combine`].
+#[inline(always)]
+fn weighted<const N: usize, const M: usize>(
+    n: usize,
+    k: [&SVector<f64, N>; M],
+    a: [f64; M],
+    h: f64,
+) -> SVector<f64, N> {
+    combine(n, None, k, a, h)
+}
+
+/// `x + (k[0] * a[0] + ...) * h` over the live components, as [`combine`]. With `h = 1.0` and
+/// one term it is `x + k * a` exactly (the multiplication by one is exact).
+#[inline(always)]
+fn stage<const N: usize, const M: usize>(
+    n: usize,
+    x: &SVector<f64, N>,
+    k: [&SVector<f64, N>; M],
+    a: [f64; M],
+    h: f64,
+) -> SVector<f64, N> {
+    combine(n, Some(x), k, a, h)
+}
+
 /// Classical fourth-order Runge-Kutta with a fixed step.
 #[derive(Clone, Debug)]
 pub struct Rk4 {
@@ -148,14 +261,23 @@ impl<const N: usize> Stepper<N> for Rk4 {
         let t1 = step_end(t, self.h, t_max);
         let h = t1 - t;
         let st = &mut self.stats;
+        let n = sys.dimension().min(N);
         let k1 = *f;
-        let k2 = eval(sys, t + 0.5 * h, &(x + k1 * (0.5 * h)), st)?;
-        let k3 = eval(sys, t + 0.5 * h, &(x + k2 * (0.5 * h)), st)?;
-        let k4 = eval(sys, t1, &(x + k3 * h), st)?;
-        let x1 = x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        let hh = 0.5 * h;
+        let k2 = eval(sys, t + hh, &stage(n, x, [&k1], [hh], 1.0), st)?;
+        let k3 = eval(sys, t + hh, &stage(n, x, [&k2], [hh], 1.0), st)?;
+        let k4 = eval(sys, t1, &stage(n, x, [&k3], [h], 1.0), st)?;
+        // `x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)`, live components only.
+        let h6 = h / 6.0;
+        let mut x1 = SVector::<f64, N>::zeros();
+        let (o, x0, k1s, k2s, k3s, k4s) =
+            (live_mut(&mut x1, n), live(x, n), live(&k1, n), live(&k2, n), live(&k3, n), live(&k4, n));
+        for i in 0..n {
+            o[i] = x0[i] + (k1s[i] + (k2s[i] + k3s[i]) * 2.0 + k4s[i]) * h6;
+        }
         let f1 = eval(sys, t1, &x1, st)?;
         st.accepted += 1;
-        Ok(Step { t: t1, x: x1, f: f1, dense: None })
+        Ok(Step { t: t1, x: x1, f: f1, dense: Dense::Hermite })
     }
     fn stats(&self) -> StepStats {
         self.stats
@@ -301,14 +423,16 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             let hh = t1 - t;
             let st = &mut self.stats;
             let k1 = *f;
-            let k2 = eval(sys, t + C2 * hh, &(x + k1 * (A21 * hh)), st)?;
-            let k3 = eval(sys, t + C3 * hh, &(x + (k1 * A31 + k2 * A32) * hh), st)?;
-            let k4 = eval(sys, t + C4 * hh, &(x + (k1 * A41 + k2 * A42 + k3 * A43) * hh), st)?;
-            let k5 = eval(sys, t + C5 * hh, &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * hh), st)?;
-            let k6 = eval(sys, t1, &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * hh), st)?;
-            let x1 = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * hh;
+            let k2 = eval(sys, t + C2 * hh, &stage(n, x, [&k1], [A21 * hh], 1.0), st)?;
+            let k3 = eval(sys, t + C3 * hh, &stage(n, x, [&k1, &k2], [A31, A32], hh), st)?;
+            let k4 = eval(sys, t + C4 * hh, &stage(n, x, [&k1, &k2, &k3], [A41, A42, A43], hh), st)?;
+            let y5 = stage(n, x, [&k1, &k2, &k3, &k4], [A51, A52, A53, A54], hh);
+            let k5 = eval(sys, t + C5 * hh, &y5, st)?;
+            let y6 = stage(n, x, [&k1, &k2, &k3, &k4, &k5], [A61, A62, A63, A64, A65], hh);
+            let k6 = eval(sys, t1, &y6, st)?;
+            let x1 = stage(n, x, [&k1, &k3, &k4, &k5, &k6], [B1, B3, B4, B5, B6], hh);
             let k7 = eval(sys, t1, &x1, st)?;
-            let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * hh;
+            let err = weighted(n, [&k1, &k3, &k4, &k5, &k6, &k7], [E1, E3, E4, E5, E6, E7], hh);
             let en = self.error_norm(n, x, &x1, &err);
             let st = &mut self.stats;
             let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
@@ -320,11 +444,16 @@ impl<const N: usize> Stepper<N> for DormandPrince {
                 let base = if t1 == t_max && hh < h { h } else { hh };
                 self.h = Some((base * factor).min(self.tol.h_max));
                 // Dense output coefficients (the rcont of Hairer's DOPRI5).
-                let r2 = x1 - x;
-                let r3 = k1 * hh - r2;
-                let r4 = r2 - k7 * hh - r3;
-                let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * hh;
-                return Ok(Step { t: t1, x: x1, f: k7, dense: Some([*x, r2, r3, r4, r5]) });
+                let r5 = weighted(n, [&k1, &k3, &k4, &k5, &k6, &k7], [D1, D3, D4, D5, D6, D7], hh);
+                let (mut r2, mut r3, mut r4) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
+                let (x0, x1s, k1s, k7s) = (live(x, n), live(&x1, n), live(&k1, n), live(&k7, n));
+                let (o2, o3, o4) = (live_mut(&mut r2, n), live_mut(&mut r3, n), live_mut(&mut r4, n));
+                for i in 0..n {
+                    o2[i] = x1s[i] - x0[i];
+                    o3[i] = k1s[i] * hh - o2[i];
+                    o4[i] = o2[i] - k7s[i] * hh - o3[i];
+                }
+                return Ok(Step { t: t1, x: x1, f: k7, dense: Dense::Dopri5 { n, r: [*x, r2, r3, r4, r5] } });
             }
             st.rejected += 1;
             rejected_here = true;
@@ -427,7 +556,7 @@ mod tests {
         let f0 = Oscillator.rhs(0.0, &x0).unwrap();
         let h: f64 = 0.1;
         let x1 = Vector2::new(h.cos(), -h.sin());
-        let s = Step { t: h, x: x1, f: Oscillator.rhs(h, &x1).unwrap(), dense: None };
+        let s = Step { t: h, x: x1, f: Oscillator.rhs(h, &x1).unwrap(), dense: Dense::Hermite };
         let mid = hermite(0.0, &x0, &f0, &s, 0.05);
         assert!((mid - Vector2::new(0.05f64.cos(), -0.05f64.sin())).norm() < 1e-6);
     }

@@ -1,4 +1,4 @@
-//! Simulation engine: steppers (RK4, Dormand-Prince 5(4)) on a step API, the sampling
+//! Simulation engine: steppers (RK4, Dormand-Prince 5(4), DOP853) on a step API, the sampling
 //! loop with events, and the one closed loop of Fig. 2 built from pluggable laws,
 //! actuators and disturbances.
 
@@ -9,4 +9,4 @@ pub mod sampled;
 
 pub use closed_loop::{ClosedLoop, CycleLog, LoopRun, LoopState, PitchSetpoint, Sample, MAX_STATES};
 pub use driver::{integrate, Divergence, Monitored, NamedState, Sampling, SimError, Simulation, Stepped};
-pub use integrator::{DormandPrince, OdeSystem, Rk4, Step, StepStats, Stepper, Tolerances};
+pub use integrator::{Dense, Dop853, DormandPrince, OdeSystem, Rk4, Step, StepStats, Stepper, Tolerances};

@@ -1,11 +1,17 @@
-//! ODE steppers on a step API: fixed-step classical RK4 and adaptive
-//! Dormand-Prince 5(4) with rtol/atol error control.
+//! ODE steppers on a step API: fixed-step classical RK4 and the adaptive embedded pairs
+//! Dormand-Prince 5(4) ([`dopri5`]) and DOP853 ([`dop853`]) with rtol/atol error control.
 //!
 //! A step never passes the `t_max` it is given, so callers can land exactly on
 //! events and the end time. Each step returns the derivative at its end, which
 //! the next step reuses (FSAL) and the sampler uses for Hermite interpolation.
 
 use nalgebra::SVector;
+
+pub mod dop853;
+pub mod dopri5;
+
+pub use dop853::Dop853;
+pub use dopri5::DormandPrince;
 
 /// A first-order system `x' = f(t, x)` that may fault (e.g. a controller that cannot be evaluated).
 pub trait OdeSystem<const N: usize> {
@@ -58,34 +64,34 @@ pub enum Dense<const N: usize> {
     /// None of its own: cubic Hermite interpolation between the step's ends.
     Hermite,
     /// Dormand-Prince's fourth-order extension (Hairer, Norsett & Wanner 1993, II.6): the
-    /// `rcont` of Hairer's DOPRI5 over the `n` live components.
-    Dopri5 {
-        /// Live components.
-        n: usize,
-        /// Coefficients.
-        r: [SVector<f64, N>; 5],
-    },
+    /// `rcont2..5` of Hairer's DOPRI5 (`rcont1` is the step's start state).
+    Dopri5([SVector<f64, N>; 4]),
+    /// DOP853's seventh-order extension (Hairer, Norsett & Wanner 1993, II.10; Hairer's
+    /// DOP853): its `rcont2..8`.
+    Dop853([SVector<f64, N>; 7]),
 }
 
 impl<const N: usize> Step<N> {
     /// The state at `ts` in `[t0, self.t]`, for a step that started at `(t0, x0)` with
     /// derivative `f0`.
     pub fn interpolate(&self, t0: f64, x0: &SVector<f64, N>, f0: &SVector<f64, N>, ts: f64) -> SVector<f64, N> {
+        let h = self.t - t0;
+        let theta = || {
+            let th = (ts - t0) / h;
+            (th, 1.0 - th)
+        };
         match &self.dense {
-            Dense::Dopri5 { n, r: [r1, r2, r3, r4, r5] } => {
-                let h = self.t - t0;
-                if h == 0.0 {
-                    return self.x;
-                }
-                let th = (ts - t0) / h;
-                let th1 = 1.0 - th;
-                let mut out = SVector::<f64, N>::zeros();
-                for i in 0..span::<N>(*n) {
-                    out[i] = r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th;
-                }
-                out
-            }
             Dense::Hermite => hermite(t0, x0, f0, self, ts),
+            _ if h == 0.0 => self.x,
+            Dense::Dopri5([r2, r3, r4, r5]) => {
+                let (th, th1) = theta();
+                x0 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+            }
+            Dense::Dop853([r2, r3, r4, r5, r6, r7, r8]) => {
+                let (th, th1) = theta();
+                let inner = r5 + (r6 + (r7 + r8 * th) * th1) * th;
+                x0 + (r2 + (r3 + (r4 + inner * th1) * th) * th1) * th
+            }
         }
     }
 }
@@ -306,166 +312,41 @@ impl Default for Tolerances {
     }
 }
 
-/// Dormand-Prince 5(4) with the elementary step-size controller `h * 0.9 err^-1/5`, which,
-/// as in Hairer's DOPRI5 and SciPy's RK45, does not let the step grow right after a
-/// rejection. (A PI controller, beta = 0.02-0.08, took 2-20 % more evaluations on Fig. 3
-/// and the Section C wave.)
-#[derive(Clone, Debug)]
-pub struct DormandPrince {
-    tol: Tolerances,
-    h: Option<f64>,
-    stats: StepStats,
+/// RMS of the scaled error over the `n` live components.
+fn error_norm<const N: usize>(
+    tol: &Tolerances,
+    n: usize,
+    x: &SVector<f64, N>,
+    x1: &SVector<f64, N>,
+    err: &SVector<f64, N>,
+) -> f64 {
+    let mut acc = 0.0;
+    for i in 0..n {
+        let sc = tol.atol + tol.rtol * x[i].abs().max(x1[i].abs());
+        acc += (err[i] / sc).powi(2);
+    }
+    (acc / n as f64).sqrt()
 }
 
-impl DormandPrince {
-    /// An adaptive stepper.
-    pub fn new(tol: Tolerances) -> Self {
-        Self { tol, h: None, stats: StepStats::default() }
-    }
-}
-
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const B1: f64 = 35.0 / 384.0;
-const B3: f64 = 500.0 / 1113.0;
-const B4: f64 = 125.0 / 192.0;
-const B5: f64 = -2187.0 / 6784.0;
-const B6: f64 = 11.0 / 84.0;
-// Error weights: b - b_hat.
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-// Dense output weights of Dormand-Prince 5(4) (Hairer, Norsett & Wanner, II.6).
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
-
-impl DormandPrince {
-    /// RMS of the scaled error over the `n` live components.
-    fn error_norm<const N: usize>(
-        &self,
-        n: usize,
-        x: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        err: &SVector<f64, N>,
-    ) -> f64 {
-        let mut acc = 0.0;
-        for i in 0..n {
-            let sc = self.tol.atol + self.tol.rtol * x[i].abs().max(x1[i].abs());
-            acc += (err[i] / sc).powi(2);
-        }
-        (acc / n as f64).sqrt()
-    }
-
-    /// Hairer's starting step guess.
-    fn initial_step<S: OdeSystem<N>, const N: usize>(
-        &mut self,
-        sys: &S,
-        t: f64,
-        x: &SVector<f64, N>,
-        f: &SVector<f64, N>,
-    ) -> Result<f64, StepError<S::Fault>> {
-        let n = sys.dimension().min(N);
-        let zero = SVector::<f64, N>::zeros();
-        let d0 = self.error_norm(n, x, x, &(x - zero));
-        let d1 = self.error_norm(n, x, x, f);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-        let f1 = eval(sys, t + h0, &(x + f * h0), &mut self.stats)?;
-        let d2 = self.error_norm(n, x, x, &(f1 - f)) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-        Ok((100.0 * h0).min(h1).min(self.tol.h_max))
-    }
-}
-
-impl<const N: usize> Stepper<N> for DormandPrince {
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        t: f64,
-        x: &SVector<f64, N>,
-        f: &SVector<f64, N>,
-        t_max: f64,
-    ) -> Result<Step<N>, StepError<S::Fault>> {
-        let mut h = match self.h {
-            Some(h) => h,
-            None => self.initial_step(sys, t, x, f)?,
-        };
-        let n = sys.dimension().min(N);
-        let mut rejected_here = false;
-        loop {
-            if h < self.tol.h_min {
-                return Err(StepError::StepSizeTooSmall { t, h });
-            }
-            let t1 = step_end(t, h, t_max);
-            let hh = t1 - t;
-            let st = &mut self.stats;
-            let k1 = *f;
-            let k2 = eval(sys, t + C2 * hh, &stage(n, x, [&k1], [A21 * hh], 1.0), st)?;
-            let k3 = eval(sys, t + C3 * hh, &stage(n, x, [&k1, &k2], [A31, A32], hh), st)?;
-            let k4 = eval(sys, t + C4 * hh, &stage(n, x, [&k1, &k2, &k3], [A41, A42, A43], hh), st)?;
-            let y5 = stage(n, x, [&k1, &k2, &k3, &k4], [A51, A52, A53, A54], hh);
-            let k5 = eval(sys, t + C5 * hh, &y5, st)?;
-            let y6 = stage(n, x, [&k1, &k2, &k3, &k4, &k5], [A61, A62, A63, A64, A65], hh);
-            let k6 = eval(sys, t1, &y6, st)?;
-            let x1 = stage(n, x, [&k1, &k3, &k4, &k5, &k6], [B1, B3, B4, B5, B6], hh);
-            let k7 = eval(sys, t1, &x1, st)?;
-            let err = weighted(n, [&k1, &k3, &k4, &k5, &k6, &k7], [E1, E3, E4, E5, E6, E7], hh);
-            let en = self.error_norm(n, x, &x1, &err);
-            let st = &mut self.stats;
-            let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
-            if en <= 1.0 && en.is_finite() {
-                st.accepted += 1;
-                // No growth on the step that follows a rejection: it was just shown too long.
-                let factor = if rejected_here { factor.min(1.0) } else { factor };
-                // Keep the controller's step, not one shortened to hit t_max.
-                let base = if t1 == t_max && hh < h { h } else { hh };
-                self.h = Some((base * factor).min(self.tol.h_max));
-                // Dense output coefficients (the rcont of Hairer's DOPRI5).
-                let r5 = weighted(n, [&k1, &k3, &k4, &k5, &k6, &k7], [D1, D3, D4, D5, D6, D7], hh);
-                let (mut r2, mut r3, mut r4) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
-                let (x0, x1s, k1s, k7s) = (live(x, n), live(&x1, n), live(&k1, n), live(&k7, n));
-                let (o2, o3, o4) = (live_mut(&mut r2, n), live_mut(&mut r3, n), live_mut(&mut r4, n));
-                for i in 0..n {
-                    o2[i] = x1s[i] - x0[i];
-                    o3[i] = k1s[i] * hh - o2[i];
-                    o4[i] = o2[i] - k7s[i] * hh - o3[i];
-                }
-                return Ok(Step { t: t1, x: x1, f: k7, dense: Dense::Dopri5 { n, r: [*x, r2, r3, r4, r5] } });
-            }
-            st.rejected += 1;
-            rejected_here = true;
-            h = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };
-        }
-    }
-    fn stats(&self) -> StepStats {
-        self.stats
-    }
-    fn count_eval(&mut self) {
-        self.stats.rhs_evals += 1;
-    }
+/// Hairer's starting step guess (his `hinit`) for a method whose `expo` is 1 / its order.
+fn initial_step<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    tol: &Tolerances,
+    expo: f64,
+    t: f64,
+    x: &SVector<f64, N>,
+    f: &SVector<f64, N>,
+    stats: &mut StepStats,
+) -> Result<f64, StepError<S::Fault>> {
+    let n = sys.dimension().min(N);
+    let zero = SVector::<f64, N>::zeros();
+    let d0 = error_norm(tol, n, x, x, &(x - zero));
+    let d1 = error_norm(tol, n, x, x, f);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    let f1 = eval(sys, t + h0, &(x + f * h0), stats)?;
+    let d2 = error_norm(tol, n, x, x, &(f1 - f)) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(expo) };
+    Ok((100.0 * h0).min(h1).min(tol.h_max))
 }
 
 /// Cubic Hermite interpolation between two step ends at time `ts`.
@@ -490,13 +371,14 @@ pub(crate) fn hermite<const N: usize>(
     x0 * h00 + f0 * (h10 * h) + s.x * h01 + s.f * (h11 * h)
 }
 
+/// Shared by the methods' tests.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(crate) mod testing {
+    use super::{OdeSystem, Stepper};
     use nalgebra::Vector2;
 
     /// Harmonic oscillator x'' = -x, exact solution (cos t, -sin t).
-    struct Oscillator;
+    pub struct Oscillator;
     impl OdeSystem<2> for Oscillator {
         type Fault = String;
         fn rhs(&self, _t: f64, x: &Vector2<f64>) -> Result<Vector2<f64>, String> {
@@ -504,7 +386,8 @@ mod tests {
         }
     }
 
-    fn run<St: Stepper<2>>(st: &mut St, t_end: f64) -> Vector2<f64> {
+    /// Integrates the oscillator from (1, 0) at t = 0 to `t_end`, checking it lands there.
+    pub fn run<St: Stepper<2>>(st: &mut St, t_end: f64) -> Vector2<f64> {
         let (mut t, mut x) = (0.0, Vector2::new(1.0, 0.0));
         let mut f = Oscillator.rhs(t, &x).unwrap();
         while t < t_end {
@@ -514,6 +397,13 @@ mod tests {
         assert_eq!(t, t_end);
         x
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testing::{run, Oscillator};
+    use super::*;
+    use nalgebra::Vector2;
 
     #[test]
     fn rk4_is_fourth_order() {
@@ -521,33 +411,6 @@ mod tests {
         let e2 = (run(&mut Rk4::new(0.05), 5.0) - Vector2::new(5f64.cos(), -5f64.sin())).norm();
         let order = (e1 / e2).log2();
         assert!((order - 4.0).abs() < 0.2, "order {order}");
-    }
-
-    #[test]
-    fn dopri_meets_its_tolerance_and_lands_on_t_end() {
-        let mut dp = DormandPrince::new(Tolerances { rtol: 1e-10, atol: 1e-12, ..Default::default() });
-        let x = run(&mut dp, 10.0);
-        assert!((x - Vector2::new(10f64.cos(), -10f64.sin())).norm() < 1e-8);
-        let stats = <DormandPrince as Stepper<2>>::stats(&dp);
-        assert!(stats.accepted > 10 && stats.rhs_evals > 6 * stats.accepted);
-    }
-
-    #[test]
-    fn dopri_dense_output_is_fourth_order_inside_a_step() {
-        // One large step of the oscillator; the continuous extension at mid-step against the
-        // exact solution, for two step sizes: halving h cuts the error by about 2^5.
-        let err = |h: f64| {
-            let mut dp = DormandPrince::new(Tolerances { rtol: 1.0, atol: 1.0, ..Default::default() });
-            dp.h = Some(h);
-            let x0 = Vector2::new(1.0, 0.0);
-            let f0 = Oscillator.rhs(0.0, &x0).unwrap();
-            let s = dp.step(&Oscillator, 0.0, &x0, &f0, h).unwrap();
-            assert_eq!(s.t, h);
-            let mid = s.interpolate(0.0, &x0, &f0, 0.5 * h);
-            (mid - Vector2::new((0.5 * h).cos(), -(0.5 * h).sin())).norm()
-        };
-        let (e1, e2) = (err(0.4), err(0.2));
-        assert!(e1 < 1e-5 && (e1 / e2).log2() > 4.5, "{e1:e} {e2:e}");
     }
 
     #[test]

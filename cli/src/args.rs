@@ -173,7 +173,7 @@ pub enum Command {
     },
     /// Time repeated runs of a scenario and print seconds per run as JSON (used by bench/).
     #[command(
-        after_help = "Examples:\n  diveplane time scenarios/paper/fig3_nominal.toml --repeat 20\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --timeseries /tmp/z.csv"
+        after_help = "Examples:\n  diveplane time scenarios/paper/fig3_nominal.toml --repeat 20\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --timeseries /tmp/z.csv\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --method dop853"
     )]
     Time {
         /// Scenario file.
@@ -181,12 +181,15 @@ pub enum Command {
         /// Runs to time.
         #[arg(long, default_value_t = 20)]
         repeat: usize,
-        /// Use Dormand-Prince with this rtol (with --atol) instead of the file's integrator.
+        /// Use an adaptive method (--method) with this rtol (with --atol) instead of the file's integrator.
         #[arg(long)]
         rtol: Option<f64>,
         /// Absolute tolerance with --rtol.
         #[arg(long, default_value_t = 1e-10)]
         atol: f64,
+        /// The adaptive method of --rtol: Dormand-Prince 5(4) or DOP853.
+        #[arg(long, value_enum, default_value_t = Method::Dopri5, requires = "rtol")]
+        method: Method,
         /// Write the last run's timeseries CSV to this file.
         #[arg(long, value_name = "FILE", alias = "csv")]
         timeseries: Option<PathBuf>,
@@ -253,4 +256,12 @@ pub(crate) fn parse_override(text: &str) -> Result<(String, String), String> {
 pub enum Mode {
     Clapping,
     Waving,
+}
+
+/// Adaptive method of `time --rtol`.
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    Dopri5,
+    Dop853,
 }

@@ -1,20 +1,23 @@
 //! `diveplane time`: seconds per run of a scenario over repeated runs, as JSON (for bench/).
 
 use super::load_scenario;
+use crate::args::Method;
 use anyhow::{bail, Result};
 use diveplane::output;
+use diveplane::scenario::Integrator;
+use diveplane::sim::Tolerances;
 use serde_json::json;
 use std::path::Path;
 
 /// The most repeats of `time`: a benchmark of a 40 s run takes at most minutes.
 const MAX_REPEAT: usize = 10_000;
 
-/// Times `repeat` runs of the scenario at `path` (with Dormand-Prince at `rtol`/`atol` when
-/// `rtol` is given) and prints seconds per run; writes the last run to `timeseries`.
+/// Times `repeat` runs of the scenario at `path` (with the adaptive `method` at `rtol`/`atol`
+/// when `rtol` is given) and prints seconds per run; writes the last run to `timeseries`.
 pub fn command(
     path: &Path,
     repeat: usize,
-    rtol: Option<f64>,
+    rtol: Option<(f64, Method)>,
     atol: f64,
     timeseries: Option<&Path>,
     overrides: &[(String, String)],
@@ -22,7 +25,7 @@ pub fn command(
     if !(1..=MAX_REPEAT).contains(&repeat) {
         bail!("--repeat must be between 1 and {MAX_REPEAT}, got {repeat}");
     }
-    if let Some(rtol) = rtol {
+    if let Some((rtol, _)) = rtol {
         for (flag, v) in [("--rtol", rtol), ("--atol", atol)] {
             if !(v.is_finite() && (1e-14..=1.0).contains(&v)) {
                 bail!(
@@ -34,9 +37,12 @@ pub fn command(
         }
     }
     let mut s = load_scenario(path, overrides)?;
-    if let Some(rtol) = rtol {
-        s.integrator =
-            diveplane::scenario::Integrator::Dopri5(diveplane::sim::Tolerances { rtol, atol, ..Default::default() });
+    if let Some((rtol, method)) = rtol {
+        let tol = Tolerances { rtol, atol, ..Default::default() };
+        s.integrator = match method {
+            Method::Dopri5 => Integrator::Dopri5(tol),
+            Method::Dop853 => Integrator::Dop853(tol),
+        };
     }
     let mut last = None;
     let t0 = std::time::Instant::now();
@@ -51,7 +57,7 @@ pub fn command(
     }
     outln!(
         "{}",
-        json!({"seconds_per_run": per_run, "repeat": repeat, "rhs_evals": r.stats.rhs_evals, "steps": r.stats.accepted})
+        json!({"seconds_per_run": per_run, "repeat": repeat, "rhs_evals": r.stats.rhs_evals, "steps": r.stats.accepted, "rejected": r.stats.rejected})
     );
     Ok(())
 }

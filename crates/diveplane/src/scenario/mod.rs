@@ -24,7 +24,7 @@ use crate::control::{CommandGenerator, GovernorSettings, HeldFoils, ReferenceGov
 use crate::disturbance::Disturbances;
 use crate::sim::sampled::TickRecord;
 use crate::sim::{ClosedLoop, CycleLog, DormandPrince, PitchSetpoint, Rk4, Sample, Sampling, SimError};
-use crate::sim::{StepStats, Tolerances};
+use crate::sim::{Dop853, StepStats, Tolerances};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use laws::control_error;
 use std::path::{Path, PathBuf};
@@ -63,8 +63,10 @@ pub enum Integrator {
         /// Step (s).
         step: f64,
     },
-    /// Adaptive.
+    /// Adaptive Dormand-Prince 5(4).
     Dopri5(Tolerances),
+    /// Adaptive DOP853.
+    Dop853(Tolerances),
 }
 
 /// The closed loop every scenario runs.
@@ -264,7 +266,7 @@ impl Scenario {
                 closed_loop.with_sampled_control(control).map_err(|e| control_error(path, "vehicle_computer", e))?;
             let rk4 = match file.simulation {
                 SimulationSpec::Rk4 { step_s, .. } => Some(step_s),
-                SimulationSpec::Dopri5 { .. } => None,
+                SimulationSpec::Dopri5 { .. } | SimulationSpec::Dop853 { .. } => None,
             };
             warnings.extend(vehicle_computer::period_warnings(vc.period_s, rk4, file.simulation.sample_s()));
             let law = closed_loop.depth_law().downcast_ref::<crate::control::DorsalOnlyController>();
@@ -301,7 +303,7 @@ impl Scenario {
             SimulationSpec::Rk4 { step_s, .. } => {
                 limit("simulation.step_s", "RK4 steps (duration / step_s)", sampling.t_end / step_s, MAX_STEPS)?
             }
-            SimulationSpec::Dopri5 { max_step_s, .. } => limit(
+            SimulationSpec::Dopri5 { max_step_s, .. } | SimulationSpec::Dop853 { max_step_s, .. } => limit(
                 "simulation.max_step_s",
                 "adaptive steps at least (duration / max_step_s)",
                 sampling.t_end / max_step_s,
@@ -320,20 +322,28 @@ impl Scenario {
             SimulationSpec::Rk4 { step_s, .. } => {
                 Integrator::Rk4 { step: positive(path, "simulation.step_s", step_s)? }
             }
-            SimulationSpec::Dopri5 { rtol, atol, max_step_s, .. } => Integrator::Dopri5(Tolerances {
-                rtol: positive(path, "simulation.rtol", rtol)?,
-                atol: positive(path, "simulation.atol", atol)?,
-                h_max: if max_step_s > 0.0 {
-                    max_step_s
+            SimulationSpec::Dopri5 { rtol, atol, max_step_s, .. }
+            | SimulationSpec::Dop853 { rtol, atol, max_step_s, .. } => {
+                let tol = Tolerances {
+                    rtol: positive(path, "simulation.rtol", rtol)?,
+                    atol: positive(path, "simulation.atol", atol)?,
+                    h_max: if max_step_s > 0.0 {
+                        max_step_s
+                    } else {
+                        return Err(ConfigError::invalid(
+                            path,
+                            "simulation.max_step_s",
+                            format!("must be positive, got {max_step_s}"),
+                        ));
+                    },
+                    h_min: Tolerances::default().h_min,
+                };
+                if matches!(s, SimulationSpec::Dop853 { .. }) {
+                    Integrator::Dop853(tol)
                 } else {
-                    return Err(ConfigError::invalid(
-                        path,
-                        "simulation.max_step_s",
-                        format!("must be positive, got {max_step_s}"),
-                    ));
-                },
-                h_min: Tolerances::default().h_min,
-            }),
+                    Integrator::Dopri5(tol)
+                }
+            }
         };
         Ok(Self {
             path: path.to_path_buf(),
@@ -546,6 +556,7 @@ impl Scenario {
         let run = match self.integrator {
             Integrator::Rk4 { step } => self.closed_loop.run(Rk4::new(step), self.initial, self.sampling),
             Integrator::Dopri5(tol) => self.closed_loop.run(DormandPrince::new(tol), self.initial, self.sampling),
+            Integrator::Dop853(tol) => self.closed_loop.run(Dop853::new(tol), self.initial, self.sampling),
         };
         match run.outcome {
             Ok(stats) => {

@@ -1,0 +1,57 @@
+//! DOP853 on the Fig. 3 closed loop: pinned solver counters, accuracy against a tight run,
+//! and the scenario-file choice `integrator = "dop853"`.
+
+mod common;
+
+use diveplane::scenario::{Integrator, Scenario};
+use diveplane::sim::{Sample, Tolerances};
+
+fn run_with(integrator: Integrator) -> (Vec<Sample>, diveplane::sim::StepStats) {
+    let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+    s.integrator = integrator;
+    let r = s.run().unwrap();
+    (r.samples, r.stats)
+}
+
+fn max_z_diff(a: &[Sample], b: &[Sample]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            assert_eq!(x.t, y.t, "same sample grid");
+            (x.z - y.z).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Solver statistics of fig3_nominal with DOP853 at rtol 1e-8, atol 1e-10, pinned as the
+/// Dormand-Prince ones are in engine.rs: 133 steps (Dormand-Prince: 307) at 15 evaluations
+/// each (12 stages, one being the last step's end derivative, the end point, and three for
+/// the dense output), 11 for each of the 33 rejections, and two at the start (the initial derivative and the first step's guess). The rejections alternate with
+/// accepted steps from t = 14 s on, where the law's boundary layer makes the right-hand side
+/// too rough for the eighth-order estimate to scale as assumed.
+#[test]
+fn fig3_dop853_statistics_are_pinned_and_it_meets_a_tight_run() {
+    let (samples, st) = run_with(Integrator::Dop853(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() }));
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (133, 33, 2360), "{st:?}");
+    let (tight, _) = run_with(Integrator::Dop853(Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() }));
+    let d = max_z_diff(&samples, &tight);
+    assert!(d < 1e-7, "dop853 rtol 1e-8 against rtol 1e-12: {d:e}");
+    // The two methods' tight runs agree with each other.
+    let (dp, _) = run_with(Integrator::Dopri5(Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() }));
+    let d = max_z_diff(&tight, &dp);
+    assert!(d < 1e-9, "dop853 and dopri5 at rtol 1e-12: {d:e}");
+}
+
+/// `integrator = "dop853"` takes dopri5's fields and checks.
+#[test]
+fn scenario_files_choose_dop853() {
+    let dir = common::tempdir();
+    let v = common::paper_vehicle();
+    let rk4 = "integrator = \"rk4\"\nstep_s = 0.001";
+    let s = common::fig3_with(dir.path(), &v, &[(rk4, "integrator = \"dop853\"\nmax_step_s = 0.5")]);
+    let Integrator::Dop853(tol) = Scenario::load(&s).unwrap().integrator else { panic!("dop853") };
+    assert_eq!((tol.rtol, tol.atol, tol.h_max), (1e-8, 1e-10, 0.5));
+    let bad = common::fig3_with(dir.path(), &v, &[(rk4, "integrator = \"dop853\"\nstep_s = 0.001")]);
+    assert!(Scenario::load(&bad).unwrap_err().to_string().contains("step_s"));
+}

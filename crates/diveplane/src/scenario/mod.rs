@@ -24,7 +24,7 @@ use crate::control::{CommandGenerator, GovernorSettings, HeldFoils, ReferenceGov
 use crate::disturbance::Disturbances;
 use crate::sim::sampled::TickRecord;
 use crate::sim::{ClosedLoop, CycleLog, DormandPrince, PitchSetpoint, Rk4, Sample, Sampling, SimError};
-use crate::sim::{LoopRun, StepStats, Stepper, Tolerances, MAX_STATES};
+use crate::sim::{Dop853, LoopRun, StepStats, Stepper, Tolerances, MAX_STATES};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use laws::control_error;
 use std::path::{Path, PathBuf};
@@ -63,8 +63,10 @@ pub enum Integrator {
         /// Step (s).
         step: f64,
     },
-    /// Adaptive.
+    /// Adaptive Dormand-Prince 5(4).
     Dopri5(Tolerances),
+    /// Adaptive DOP853.
+    Dop853(Tolerances),
 }
 
 /// The closed loop every scenario runs.
@@ -277,7 +279,7 @@ impl Scenario {
                 closed_loop.with_sampled_control(control).map_err(|e| control_error(path, "vehicle_computer", e))?;
             let rk4 = match file.simulation {
                 SimulationSpec::Rk4 { step_s, .. } => Some(step_s),
-                SimulationSpec::Dopri5 { .. } => None,
+                SimulationSpec::Dopri5 { .. } | SimulationSpec::Dop853 { .. } => None,
             };
             warnings.extend(vehicle_computer::period_warnings(vc.period_s, rk4, file.simulation.sample_s()));
             let law = closed_loop.depth_law().downcast_ref::<crate::control::DorsalOnlyController>();
@@ -314,7 +316,7 @@ impl Scenario {
             SimulationSpec::Rk4 { step_s, .. } => {
                 limit("simulation.step_s", "RK4 steps (duration / step_s)", sampling.t_end / step_s, MAX_STEPS)?
             }
-            SimulationSpec::Dopri5 { max_step_s, .. } => limit(
+            SimulationSpec::Dopri5 { max_step_s, .. } | SimulationSpec::Dop853 { max_step_s, .. } => limit(
                 "simulation.max_step_s",
                 "adaptive steps at least (duration / max_step_s)",
                 sampling.t_end / max_step_s,
@@ -333,20 +335,28 @@ impl Scenario {
             SimulationSpec::Rk4 { step_s, .. } => {
                 Integrator::Rk4 { step: positive(path, "simulation.step_s", step_s)? }
             }
-            SimulationSpec::Dopri5 { rtol, atol, max_step_s, .. } => Integrator::Dopri5(Tolerances {
-                rtol: positive(path, "simulation.rtol", rtol)?,
-                atol: positive(path, "simulation.atol", atol)?,
-                h_max: if max_step_s > 0.0 {
-                    max_step_s
+            SimulationSpec::Dopri5 { rtol, atol, max_step_s, .. }
+            | SimulationSpec::Dop853 { rtol, atol, max_step_s, .. } => {
+                let tol = Tolerances {
+                    rtol: positive(path, "simulation.rtol", rtol)?,
+                    atol: positive(path, "simulation.atol", atol)?,
+                    h_max: if max_step_s > 0.0 {
+                        max_step_s
+                    } else {
+                        return Err(ConfigError::invalid(
+                            path,
+                            "simulation.max_step_s",
+                            format!("must be positive, got {max_step_s}"),
+                        ));
+                    },
+                    h_min: Tolerances::default().h_min,
+                };
+                if matches!(s, SimulationSpec::Dop853 { .. }) {
+                    Integrator::Dop853(tol)
                 } else {
-                    return Err(ConfigError::invalid(
-                        path,
-                        "simulation.max_step_s",
-                        format!("must be positive, got {max_step_s}"),
-                    ));
-                },
-                h_min: Tolerances::default().h_min,
-            }),
+                    Integrator::Dopri5(tol)
+                }
+            }
         };
         Ok(Self {
             path: path.to_path_buf(),
@@ -603,6 +613,7 @@ impl Scenario {
         match self.integrator {
             Integrator::Rk4 { step } => go(self, Rk4::new(step), outputs),
             Integrator::Dopri5(tol) => go(self, DormandPrince::new(tol), outputs),
+            Integrator::Dop853(tol) => go(self, Dop853::new(tol), outputs),
         }
     }
 

@@ -190,7 +190,10 @@ pub enum Command {
         /// The adaptive method of --rtol: Dormand-Prince 5(4) or DOP853.
         #[arg(long, value_enum, default_value_t = Method::Dopri5, requires = "rtol")]
         method: Method,
-        /// Write the last run's timeseries CSV to this file.
+        /// What each run computes at its output samples.
+        #[arg(long, value_enum, default_value_t = Outputs::Full)]
+        outputs: Outputs,
+        /// Write the last run's timeseries CSV to this file (with --outputs state: t_s and the state).
         #[arg(long, value_name = "FILE", alias = "csv")]
         timeseries: Option<PathBuf>,
         /// The `--set` overrides (their help text is SET_HELP).
@@ -264,4 +267,15 @@ pub enum Mode {
 pub enum Method {
     Dopri5,
     Dop853,
+}
+
+/// What `time` computes at the output samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Outputs {
+    /// Every column of timeseries.csv and every metric of summary.json (the work of `run`).
+    Full,
+    /// The metrics alone, the samples streamed into them (the work of one sweep run).
+    Metrics,
+    /// The plant state alone; the law is not evaluated at the samples.
+    State,
 }

@@ -44,8 +44,9 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::ExportAutopilot { scenario, out, period_s, set } => {
             commands::export_autopilot::command(&scenario, &out, period_s, &set)
         }
-        Command::Time { scenario, repeat, rtol, atol, method, timeseries, set } => {
-            commands::time::command(&scenario, repeat, rtol.map(|r| (r, method)), atol, timeseries.as_deref(), &set)
+        Command::Time { scenario, repeat, rtol, atol, method, outputs, timeseries, set } => {
+            let run = commands::time::Timing { repeat, rtol: rtol.map(|r| (r, method)), atol, outputs };
+            commands::time::command(&scenario, run, timeseries.as_deref(), &set)
         }
         Command::Sweep { sweep, out, threads, shard, resume, csv, force, stop_after_batches } => {
             let flags = SweepFlags { threads, shard, resume, csv, force, stop_after_batches };

@@ -216,9 +216,10 @@ def reference(t, C):
             -e0 * lam * lam * ex * (t2 / 2.0 - t3 / 6.0), -e0 * lam * lam * lam * ex * (tau - t2 + t3 / 6.0))
 
 
-def camber_r(z, w, q, th, integ, r0, r1, r2, r3, PN, SN, C):
-    """(delta, xi1 - y_r): the Eq. (56) camber for the reference r0..r3 = y_r and its first
-    three derivatives, and the integrand of the surface's integral."""
+def law_r(z, w, q, th, integ, r0, r1, r2, r3, PN, SN, C):
+    """(delta, xi1 - y_r, S, b*): the Eq. (56) camber for the reference r0..r3 = y_r and its
+    first three derivatives, the integrand of the surface's integral, the sliding variable
+    S = e'' + lambda2 e' + lambda1 e + lambda0 int(e) dt and b*."""
     xi1, xi2, xi3, a_star, b_star = lie(z, w, q, th, PN, SN, C)
     e0 = xi1 - r0
     e1 = xi2 - r1
@@ -229,7 +230,13 @@ def camber_r(z, w, q, th, integ, r0, r1, r2, r3, PN, SN, C):
     s = e2 + l2 * e1 + l1 * e0 + l0 * integ
     sw = min(1.0, max(-1.0, s / C[13]))
     v = -a_star + r3 - l2 * e2 - l1 * e1 - l0 * e0 - C[11] * s - C[12] * sw
-    return v / b_star, e0
+    return v / b_star, e0, s, b_star
+
+
+def camber_r(z, w, q, th, integ, r0, r1, r2, r3, PN, SN, C):
+    """(delta, xi1 - y_r): the first two outputs of law_r, what the loop's right-hand side needs."""
+    delta, e0, s, b_star = law_r(z, w, q, th, integ, r0, r1, r2, r3, PN, SN, C)
+    return delta, e0
 
 
 def camber(t, z, w, q, th, integ, PN, SN, C):
@@ -257,5 +264,5 @@ def loop_rhs9(t, z, w, q, th, integ, y0, y1, y2, y3, PP, SP, PN, SN, C):
     return d0, d1, d2, d3, e0, y1, y2, y3, y4
 
 
-JIT_FUNCTIONS = ("piece", "moments", "crossflow", "plant_rhs", "lie", "reference", "camber_r", "camber", "loop_rhs",
+JIT_FUNCTIONS = ("piece", "moments", "crossflow", "plant_rhs", "lie", "reference", "law_r", "camber_r", "camber", "loop_rhs",
                  "loop_rhs9")

@@ -72,12 +72,18 @@ def scipy_fun(model, states=9):
     return fun
 
 
-def reference_z(model, cache=None, states=9):
-    """z on the grid from SciPy DOP853 at rtol 1e-11, atol 1e-13 (analytic RHS), on the 9-state
-    form unless told otherwise; cached (the cache holds the 9-state reference only)."""
+def _states_cache(cache):
+    return None if cache is None else os.path.splitext(cache)[0] + "_states.npy"
+
+
+def reference_states(model, cache=None, states=9):
+    """The state (states x samples) on the grid from SciPy DOP853 at rtol 1e-11, atol 1e-13
+    (analytic RHS), on the 9-state form unless told otherwise; cached (the caches hold the
+    9-state reference only: z in `cache`, the whole state beside it in *_states.npy)."""
     cache = cache if states == 9 else None
-    if cache and os.path.exists(cache):
-        return np.load(cache)
+    full = _states_cache(cache)
+    if full and os.path.exists(full):
+        return np.load(full)
     from scipy.integrate import solve_ivp
 
     t = grid(model)
@@ -88,7 +94,63 @@ def reference_z(model, cache=None, states=9):
     if cache:
         os.makedirs(os.path.dirname(cache) or ".", exist_ok=True)
         np.save(cache, sol.y[0])
-    return sol.y[0]
+        np.save(full, sol.y)
+    return sol.y
+
+
+def reference_z(model, cache=None, states=9):
+    """z on the grid of the DOP853 reference (see reference_states)."""
+    if states == 9 and cache and os.path.exists(cache) and os.path.exists(_states_cache(cache)):
+        return np.load(cache)
+    return reference_states(model, cache, states)[0]
+
+
+# The per-sample law outputs the full-output rows return, beside z, and the diveplane
+# timeseries.csv column of each.
+LAW_OUTPUTS = (("delta", "delta_m"), ("S", "s_sliding"), ("b*", "b_star_m_s3_per_m"))
+
+
+# A full-output row's delta, S and b* must lie within OUTPUT_RTOL * max |column| of both
+# diveplane's column and the law at the reference state. The Eq. (56) law is high-gain (k1 S,
+# lambda0 = 20), so at rtol 1e-8 diveplane's own delta differs from the law at the reference
+# state by about 4e-6 of max |delta| and its S by about 1.5e-5 of max |S|.
+OUTPUT_RTOL = 1e-4
+
+
+def law_outputs(model, x):
+    """(delta, S, b*) (3 x samples) of the Eq. (56) law evaluated, in CPython, at the 9-state
+    samples x (9 x samples), as diveplane evaluates it at each output sample."""
+    pp, sp, pn, sn, c = A.pack(model)
+    out = np.empty((3, x.shape[1]))
+    for k in range(x.shape[1]):
+        d, _, s, b = A.law_r(*x[:, k].tolist(), pn, sn, c)
+        out[:, k] = (d, s, b)
+    return out
+
+
+def reference_law_outputs(model, cache=None):
+    """(delta, S, b*) of the law at the DOP853 reference state."""
+    return law_outputs(model, reference_states(model, cache))
+
+
+def read_columns(path, names):
+    """The named columns of a diveplane timeseries CSV (a dict name -> array)."""
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    return {n: np.array([float(r[n]) for r in rows]) for n in names}
+
+
+def output_errors(outs, model, ours_csv, ref_cache=None):
+    """For the law outputs outs = (delta, S, b*) (3 x samples): {name: (max abs difference from
+    diveplane's CSV column, max abs difference from the law at the reference state, max abs of
+    the reference column)}."""
+    cols = read_columns(ours_csv, [c for _, c in LAW_OUTPUTS])
+    ref = reference_law_outputs(model, ref_cache)
+    res = {}
+    for i, (name, col) in enumerate(LAW_OUTPUTS):
+        res[name] = (float(np.max(np.abs(outs[i] - cols[col]))), float(np.max(np.abs(outs[i] - ref[i]))),
+                     float(np.max(np.abs(ref[i]))))
+    return res
 
 
 def errors(z, model, ours_csv, ref_cache=None):
@@ -127,6 +189,12 @@ def standalone(make, argv=None):
         times = time_runs(impl.run, repeat)
         print(f"{impl.name}")
         print(f"  max |z - z_diveplane| = {d_ours:.2e} m   max |z - z_ref(DOP853 1e-11)| = {d_ref:.2e} m")
+        if getattr(impl, "outputs", None) is not None:
+            for name, (d_o, d_r, scale) in output_errors(impl.outputs, model, argv[1], cache).items():
+                good = max(d_o, d_r) <= OUTPUT_RTOL * scale
+                ok &= good
+                print(f"  {name}: max |diff| from diveplane {d_o:.2e}, from the law at z_ref's state {d_r:.2e} "
+                      f"(max |{name}| {scale:.2e}; limit {OUTPUT_RTOL:.0e} of it) {'ok' if good else 'FAIL'}")
         print(f"  setup/compile {impl.compile_s:.3f} s (excluded);  {repeat} runs: median "
               f"{statistics.median(times) * 1e3:.3f} ms, min {min(times) * 1e3:.3f} ms;  work: {impl.work()}")
     sys.exit(0 if ok else 1)

@@ -2,7 +2,9 @@
 @njit, integrated by a jitted Dormand-Prince 5(4) loop with SciPy's RK45 step-size controller
 and starting-step rule, sampled on the 0.01 s grid by the RK45 quartic dense output. The whole
 run is one jitted call. Two loops: the 9-state one (command generator integrated with the
-plant, as diveplane does) and the 5-state one (y_r in closed form).
+plant, as diveplane does) and the 5-state one (y_r in closed form). The 9-state loop has a
+second, full-output variant: at every grid point it also evaluates the law (fig3_analytic.law_r)
+at the interpolated state and stores z, delta, S and b*, as diveplane's timeseries does.
 
 Usage: fig3_numba.py MODEL_JSON DIVEPLANE_CSV [REPEAT] [REF_CACHE]
 """
@@ -27,6 +29,7 @@ for _name in J.JIT_FUNCTIONS:
     setattr(J, _name, njit(getattr(J, _name), inline="always"))
 loop_rhs5 = J.loop_rhs
 loop_rhs9 = J.loop_rhs9
+law_r = J.law_r
 
 # Dormand-Prince 5(4), as in scipy.integrate.RK45 (C, A, B, E and the dense-output P).
 C = np.array([0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1])
@@ -63,9 +66,24 @@ def f_into9(t, y, out, pp, sp, pn, sn, c):
         out[i] = r[i]
 
 
-def make_dopri(f_into, N):
+@njit
+def sample9(y, out, k, pn, sn, c):
+    """Row k of the full output: z and the law's (delta, S, b*) at the 9-state y (the fig3
+    actuator is ideal, so the applied camber is the law's)."""
+    delta, _, s, b_star = law_r(y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], y[8], pn, sn, c)
+    out[k, 0] = y[0]
+    out[k, 1] = delta
+    out[k, 2] = s
+    out[k, 3] = b_star
+
+
+N_FULL = 4  # columns of the full output: z, delta, S, b*
+
+
+def make_dopri(f_into, N, full=False):
     """The jitted Dormand-Prince loop for an N-state right-hand side f_into (both compile-time
-    constants of the closure)."""
+    constants of the closure). full=True: the output rows are (z, delta, S, b*) from sample9 at
+    the interpolated state (9 states only) instead of the interpolated state."""
 
     @njit
     def rms_scaled(v, scale):
@@ -78,7 +96,8 @@ def make_dopri(f_into, N):
     def dopri(t_out, y0, rtol, atol, pp, sp, pn, sn, c):
         """Integrates to t_out[-1]; returns (states at t_out (n, N), rhs evaluations, accepted, rejected)."""
         n_out = t_out.shape[0]
-        out = np.empty((n_out, N))
+        out = np.empty((n_out, N_FULL if full else N))
+        yk = np.empty(N)
         t_end = t_out[-1]
         y = y0.copy()
         K = np.empty((7, N))
@@ -165,8 +184,13 @@ def make_dopri(f_into, N):
                         Q[i, j] = acc
             while k_out < n_out and t_out[k_out] <= t_new:
                 x = (t_out[k_out] - t) / h
-                for i in range(N):
-                    out[k_out, i] = y[i] + h * (x * (Q[i, 0] + x * (Q[i, 1] + x * (Q[i, 2] + x * Q[i, 3]))))
+                if full:
+                    for i in range(N):
+                        yk[i] = y[i] + h * (x * (Q[i, 0] + x * (Q[i, 1] + x * (Q[i, 2] + x * Q[i, 3]))))
+                    sample9(yk, out, k_out, pn, sn, c)
+                else:
+                    for i in range(N):
+                        out[k_out, i] = y[i] + h * (x * (Q[i, 0] + x * (Q[i, 1] + x * (Q[i, 2] + x * Q[i, 3]))))
                 k_out += 1
             t = t_new
             for i in range(N):
@@ -178,15 +202,21 @@ def make_dopri(f_into, N):
     return dopri
 
 
-DOPRI = {5: make_dopri(f_into5, 5), 9: make_dopri(f_into9, 9)}
+DOPRI = {5: make_dopri(f_into5, 5), 9: make_dopri(f_into9, 9), "9_full": make_dopri(f_into9, 9, full=True)}
+
+OUTPUT_LABEL = {False: "z only", True: "z, delta, S, b* per sample"}
 
 
 class NumbaDopri:
-    def __init__(self, model, states=9, rtol=1e-8, atol=1e-10):
-        self.key = f"numba_dopri_{states}"
+    """One jitted Dormand-Prince 5(4) run per run(); run() returns z on the grid, and for the
+    full-output variant self.outputs holds (delta, S, b*) (3 x samples) of the last run."""
+
+    def __init__(self, model, states=9, rtol=1e-8, atol=1e-10, full=False):
+        self.full = full
+        self.key = f"numba_dopri_{states}" + ("_full" if full else "")
         self.name = (f"numba @njit RHS + jitted Dormand-Prince 5(4) loop (SciPy controller), "
-                     f"{common.form_label(states)}")
-        self.dopri = DOPRI[states]
+                     f"{common.form_label(states)}, {OUTPUT_LABEL[full]}")
+        self.dopri = DOPRI["9_full" if full else states]
         self.args = (common.grid(model), common.initial_state(model, states), rtol, atol, *J.pack(model))
         t0 = time.perf_counter()
         self.run()  # compiles
@@ -194,6 +224,8 @@ class NumbaDopri:
 
     def run(self):
         out, self.nfev, self.steps, self.rejected = self.dopri(*self.args)
+        if self.full:
+            self.outputs = out[:, 1:].T
         return out[:, 0]
 
     def work(self):
@@ -201,7 +233,7 @@ class NumbaDopri:
 
 
 def make(model):
-    return [NumbaDopri(model, s) for s in common.STATES]
+    return [NumbaDopri(model, s) for s in common.STATES] + [NumbaDopri(model, 9, full=True)]
 
 
 if __name__ == "__main__":

@@ -82,7 +82,7 @@ def reference_states(model, cache=None, states=9):
     9-state reference only: z in `cache`, the whole state beside it in *_states.npy)."""
     cache = cache if states == 9 else None
     full = _states_cache(cache)
-    if full and os.path.exists(full):
+    if full and os.path.exists(full) and os.path.exists(cache):
         return np.load(full)
     from scipy.integrate import solve_ivp
 
@@ -128,9 +128,17 @@ def law_outputs(model, x):
     return out
 
 
+_REF_OUTPUTS = {}
+
+
 def reference_law_outputs(model, cache=None):
-    """(delta, S, b*) of the law at the DOP853 reference state."""
-    return law_outputs(model, reference_states(model, cache))
+    """(delta, S, b*) of the law at the DOP853 reference state (memoised per cache file)."""
+    if cache is None or cache not in _REF_OUTPUTS:
+        out = law_outputs(model, reference_states(model, cache))
+        if cache is None:
+            return out
+        _REF_OUTPUTS[cache] = out
+    return _REF_OUTPUTS[cache]
 
 
 def read_columns(path, names):

@@ -58,14 +58,21 @@ class Diveplane:
         return out + (["--timeseries", timeseries] if timeseries else [])
 
     def probe(self):
-        """One run that writes the timeseries; False (and self.note) if the command fails."""
+        """One run that writes the timeseries and reads its z; False (and self.note) if the
+        command fails or its output is not what the driver reads."""
         res = subprocess.run(self.cmd(1, self.csv), capture_output=True, text=True)
         if res.returncode != 0:
             msg = (res.stderr.strip().splitlines() or [f"exit status {res.returncode}"])[0]
-            self.note = f"diveplane {self.label} (`{' '.join(self.cmd(1)[3:-2])}`) skipped: {msg}"
-            return False
-        self.result = json.loads(res.stdout)
-        return True
+        else:
+            try:
+                self.result = json.loads(res.stdout)
+                self.work()
+                self.z = common.read_diveplane(self.csv)[1]
+                return True
+            except (ValueError, KeyError, OSError) as e:
+                msg = f"unreadable output ({type(e).__name__}: {e})"
+        self.note = f"diveplane {self.label} (`{' '.join(self.cmd(1)[3:-2])}`) skipped: {msg}"
+        return False
 
     def round(self, repeat=DIVE_REPEAT):
         out = subprocess.run(self.cmd(repeat), check=True, capture_output=True, text=True).stdout
@@ -151,8 +158,7 @@ def main():
             notes.append(d.note)
             print(d.note, file=sys.stderr)
             continue
-        z = common.read_diveplane(d.csv)[1]
-        d_ours, d_ref = common.errors(z, model, a.ours_csv, a.ref_cache)
+        d_ours, d_ref = common.errors(d.z, model, a.ours_csv, a.ref_cache)
         dives[key] = d
         rows[key] = {"name": f"diveplane {label} (`{' '.join(d.cmd(1)[3:-2])}`)", "compile_s": 0.0,
                      "d_ours": d_ours, "d_ref": d_ref, "rounds": [], "work": d.work()}
@@ -195,9 +201,8 @@ def main():
                     notes.append(d.note)
                     print(d.note, file=sys.stderr)
                     break  # the option is missing: skip its other tolerances too
-                z = common.read_diveplane(d.csv)[1]
                 sweep[key] = {"name": f"diveplane {method}", "rtol": r, "work": d.work(), "rounds": [],
-                              "d_ref": float(np.max(np.abs(z - z_ref)))}
+                              "d_ref": float(np.max(np.abs(d.z - z_ref)))}
                 sweep_dives[key] = d
         for cls, method, k in ((fig3_numba.NumbaDopri, "Dormand-Prince 5(4)", 200),
                                (fig3_dop853.NumbaDop853, "DOP853", 200)):

@@ -217,6 +217,9 @@ pub struct Simulation<S, St, const N: usize> {
     t_end: f64,
     events_pending: bool,
     started: bool,
+    /// The latest accepted step, kept here so that samples read it in place (a step with
+    /// its dense output is over a kilobyte).
+    last: Option<Stepped<N>>,
 }
 
 fn fault<const N: usize>(
@@ -238,7 +241,7 @@ where
     /// [`Simulation::start`] (or the first [`Simulation::step`]).
     pub fn new(sys: S, stepper: St, x0: SVector<f64, N>, t_end: f64) -> Self {
         let f = SVector::zeros();
-        Self { sys, stepper, t: 0.0, x: x0, f, t_end, events_pending: false, started: false }
+        Self { sys, stepper, t: 0.0, x: x0, f, t_end, events_pending: false, started: false, last: None }
     }
 
     /// Handles the events due at t = 0 (e.g. the first flap cycle) and evaluates the first
@@ -310,10 +313,21 @@ where
     /// Advances one accepted step, ending at or before the next event and the end time.
     /// Returns `None` once the end time has been reached.
     pub fn step(&mut self) -> Result<Option<Stepped<N>>, SimError> {
+        Ok(if self.advance()? { self.last } else { None })
+    }
+
+    /// The step [`Self::advance`] took last, if any.
+    pub fn last_step(&self) -> Option<&Stepped<N>> {
+        self.last.as_ref()
+    }
+
+    /// [`Self::step`], keeping the step for [`Self::last_step`] instead of returning it;
+    /// false once the end time has been reached.
+    pub fn advance(&mut self) -> Result<bool, SimError> {
         self.start()?;
         self.handle_events()?;
         if self.finished() {
-            return Ok(None);
+            return Ok(false);
         }
         let st = self.stepper.stats();
         if st.accepted + st.rejected >= STEP_BUDGET {
@@ -327,6 +341,7 @@ where
                 SimError::StepSizeTooSmall { t, h, state: NamedState::new(self.sys.state_names(), &self.x) }
             }
         })?;
+        let (report_t0, report_x0, report_f0) = (self.t, self.x, self.f);
         let bad = if step.x.iter().all(|v| v.is_finite()) {
             self.sys.out_of_range(&step.x)
         } else {
@@ -340,10 +355,10 @@ where
                 at_limit: self.sys.actuator_at_limit(self.t, &self.x),
             });
         }
-        let report = Stepped { t0: self.t, x0: self.x, f0: self.f, end: step };
         (self.t, self.x, self.f) = (step.t, step.x, step.f);
+        self.last = Some(Stepped { t0: report_t0, x0: report_x0, f0: report_f0, end: step });
         self.events_pending = self.sys.next_event().is_some_and(|te| te <= self.t);
-        Ok(Some(report))
+        Ok(true)
     }
 }
 
@@ -391,19 +406,21 @@ where
     observe(sim.system(), 0.0, &x0).map_err(|e| fault(&names, 0.0, &x0, e))?;
     let n_samples = sampling.count();
     let mut next = 1;
-    while let Some(step) = sim.step()? {
+    while sim.advance()? {
+        let Some(step) = sim.last_step() else { break };
+        let end = step.end.t;
         // Samples strictly inside the step come before any event at its end; a sample at the
         // end itself sees the state after the event.
-        while next < n_samples && sampling.time(next) < step.end.t {
+        while next < n_samples && sampling.time(next) < end {
             let ts = sampling.time(next);
             let xs = step.at(ts);
             observe(sim.system(), ts, &xs).map_err(|e| fault(&names, ts, &xs, e))?;
             next += 1;
         }
         sim.handle_events()?;
-        if next < n_samples && sampling.time(next) == step.end.t {
+        if next < n_samples && sampling.time(next) == end {
             let x = *sim.x();
-            observe(sim.system(), step.end.t, &x).map_err(|e| fault(&names, step.end.t, &x, e))?;
+            observe(sim.system(), end, &x).map_err(|e| fault(&names, end, &x, e))?;
             next += 1;
         }
     }

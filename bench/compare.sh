@@ -20,7 +20,8 @@
 # Environment: BENCH_VENV (default bench/.venv), BENCH_PYTHON (default python3.11),
 # BENCH_ROUNDS (default 15), BENCH_WORK (default bench/.work), BENCH_BIN (a diveplane binary
 # to use instead of building one with cargo; when set, no cargo build runs), BENCH_SWEEP
-# (default 1; 0 leaves out the accuracy/work sweep).
+# (default 1; 0 leaves out the accuracy/work sweep), BENCH_FAST (default 1; 0 leaves out the
+# rows of the `fast` build profile), BENCH_FAST_BIN (a ready `fast` build).
 set -euo pipefail
 bench="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$bench/.." && pwd)"
@@ -41,6 +42,18 @@ if [ -n "${BENCH_BIN:-}" ]; then
 else
   (cd "$root" && cargo build --release --quiet -p diveplane-cli)
   bin="$root/target/release/diveplane"
+fi
+# The `fast` profile (whole-program optimisation across the crates) as extra rows; BENCH_FAST_BIN
+# names a ready build, BENCH_FAST=0 leaves them out.
+fast=()
+if [ "${BENCH_FAST:-1}" != 0 ]; then
+  if [ -n "${BENCH_FAST_BIN:-}" ]; then
+    fast_bin="$BENCH_FAST_BIN"
+  else
+    (cd "$root" && cargo build --profile fast --quiet -p diveplane-cli)
+    fast_bin="$root/target/fast/diveplane"
+  fi
+  fast=(--ours "label=fast profile;bin=$fast_bin" --ours "label=fast profile, state outputs;bin=$fast_bin;args=--outputs state")
 fi
 scenario="$root/scenarios/paper/fig3_nominal.toml"
 "$bin" export-model "$scenario" > "$work/model.json"
@@ -73,4 +86,4 @@ sweep=()
 [ "${BENCH_SWEEP:-1}" = 0 ] || sweep=(--sweep)
 run "$venv/bin/python" "$bench/run_all.py" --bin "$bin" --scenario "$scenario" --model "$work/model.json" \
   --ours-csv "$work/diveplane.csv" --ref-cache "$work/ref_dop853.npy" --rounds "$rounds" --json "$work/results.json" \
-  --ours "label=dop853;args=--method dop853" --ours "label=state outputs;args=--outputs state" "${sweep[@]}"
+  --ours "label=dop853;args=--method dop853" --ours "label=state outputs;args=--outputs state" "${fast[@]}" "${sweep[@]}"

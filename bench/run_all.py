@@ -16,7 +16,8 @@ Tables:
 Rows that run in at most TARGET_S per run with max |z - z_ref| <= TARGET_Z (the issue's
 second target) are marked.
 
-A diveplane variant is `--ours "label=LABEL;args=ARGS"` (repeatable): ARGS are appended to
+A diveplane variant is `--ours "label=LABEL;args=ARGS[;bin=PATH]"` (repeatable; PATH: another
+build of diveplane, such as the `fast` profile's): ARGS are appended to
 `diveplane time SCENARIO` (after `--rtol 1e-8 --atol 1e-10` unless ARGS set --rtol). A
 variant whose command fails (an option the binary does not have) is skipped with a note.
 """
@@ -87,7 +88,7 @@ def parse_ours(spec):
     fields = dict(part.split("=", 1) for part in spec.split(";") if part.strip())
     if "label" not in fields:
         raise SystemExit(f"--ours needs label=...: {spec!r}")
-    return fields["label"].strip(), fields.get("args", "").strip()
+    return fields["label"].strip(), fields.get("args", "").strip(), fields.get("bin", "").strip() or None
 
 
 def fmt_ms(s):
@@ -151,9 +152,9 @@ def main():
     if outs is not None:
         out_rows["diveplane"] = common.output_errors(outs, model, a.ours_csv, a.ref_cache)
     for i, spec in enumerate(a.ours):
-        label, args = parse_ours(spec)
+        label, args, binary = parse_ours(spec)
         key = f"diveplane_{i}"
-        d = Diveplane(a.bin, a.scenario, label, args, os.path.join(work_dir, f"diveplane_variant_{i}.csv"))
+        d = Diveplane(binary or a.bin, a.scenario, label, args, os.path.join(work_dir, f"diveplane_variant_{i}.csv"))
         if not d.probe():
             notes.append(d.note)
             print(d.note, file=sys.stderr)

@@ -131,6 +131,7 @@ impl ReferenceCommand {
     /// `[y_r, y_r', y_r'', y_r''']` from the model's state `y` driven towards `target` (m),
     /// and the state's time derivative in `rates`. Integrated with the plant, the reference
     /// carries the same discretisation as the state the law compares it with.
+    #[inline]
     pub fn model_reference(&self, y: &[f64], target: f64, rates: &mut [f64]) -> [f64; 4] {
         match *self {
             Self::FourthOrder { lambda: l, .. } => {

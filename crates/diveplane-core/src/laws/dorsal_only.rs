@@ -221,6 +221,7 @@ impl DorsalOnlyLaw {
     }
 
     /// [`Self::lie_terms`] with `(sin theta, cos theta)` of `x[3]` given.
+    #[inline]
     pub fn lie_terms_trig(&self, x: [f64; 4], (sn, cs): (f64, f64)) -> LieTerms {
         let k = &self.cf;
         let [c0, c1, c2, c3] = self.c_tilde;
@@ -319,6 +320,7 @@ impl DorsalOnlyLaw {
     }
 
     /// [`Self::camber`] with `(sin theta, cos theta)` of `x[3]` given.
+    #[inline]
     pub fn camber_trig(
         &self,
         x: &[f64; 4],
@@ -368,6 +370,7 @@ impl DepthLaw for DorsalOnlyLaw {
             Diagnostic { name: "b_star_m_s3_per_m", meaning: "b*(x) of Eq. (50), m/s³ per m of camber" },
         ]
     }
+    #[inline]
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         let trig = input.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(input.x[3]));
         let out = self.camber_trig(&input.x, trig, input.aux[0], &input.reference)?;

@@ -93,6 +93,7 @@ impl PlantModel {
     /// x^k dx` ([`BreadthProfile::moments`]): `∫ b u|u| = w² S_0 - 2 w q S_1 + q² S_2` and
     /// `∫ x b u|u| = w² S_1 - 2 w q S_2 + q² S_3`. The same integrals as the Gauss rule, exact
     /// to round-off, in about half the work; the closed loop's path.
+    #[inline]
     pub fn rhs_moments(
         &self,
         x: [f64; 4],

@@ -151,6 +151,7 @@ impl BreadthProfile {
     /// and, holding the `S_k` fixed (the moving split point adds nothing to the first and
     /// second derivatives, because `u` vanishes there), the derivatives of the integrals in
     /// `(w, q)` follow as polynomials in `w`, `q` and the `S_k`.
+    #[inline]
     pub fn moments(&self, w: f64, q: f64) -> [f64; 4] {
         let mut acc = [0.0; 4];
         let root = if q != 0.0 { Some(w / q) } else { None };
@@ -173,6 +174,7 @@ impl BreadthProfile {
 
 /// Adds `sgn(u) ∫_lo^hi (c0 + slope x) x^k dx`, k = 0..3, over `[lo, hi]`, on which
 /// `u = w - x q` keeps one sign.
+#[inline]
 fn moment_piece(w: f64, q: f64, lo: f64, hi: f64, c0: f64, slope: f64, acc: &mut [f64; 4]) {
     let mid = (hi + lo) * 0.5;
     let sign = if w - mid * q < 0.0 { -1.0 } else { 1.0 };

@@ -96,7 +96,9 @@ impl SampledDesign {
                 m[(5 + i, 4 + i)] = 1.0;
             }
         }
-        m.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max)
+        // Capped: NaN (read as unstable by every `< 1.0` test) when it does not converge.
+        crate::control::bounded::eigenvalues(&m, "sampled loop matrix")
+            .map_or(f64::NAN, |ev| ev.iter().map(|z| z.norm()).fold(0.0, f64::max))
     }
 
     /// The shortest period (s) at which the loop with `delay` periods of delay loses

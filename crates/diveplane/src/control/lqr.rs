@@ -47,8 +47,10 @@ pub(crate) fn augmented_design(analysis: &LinearAnalysis) -> (Matrix5, Vector5) 
 }
 
 /// Largest real part of the eigenvalues of `m` (1/s); negative for a Hurwitz matrix.
+/// NaN when the eigenvalues cannot be computed (not finite, or not converged within
+/// [`super::bounded::MAX_ITERATIONS`]), which every `< 0.0` test reads as not Hurwitz.
 pub(crate) fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
-    m.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max)
+    super::bounded::spectral_abscissa(m, "closed-loop matrix").unwrap_or(f64::NAN)
 }
 
 fn bad(name: &'static str, requirement: &'static str, value: f64) -> ControlError {
@@ -110,14 +112,14 @@ pub fn solve_care(
     if (q - q.transpose()).norm() > sym_tol(q) {
         return Err(bad("q", "symmetric", (q - q.transpose()).norm()));
     }
-    let q_min = q.clone().symmetric_eigenvalues().min();
+    let q_min = super::bounded::symmetric_min_eigenvalue(q, "weight q")?;
     if q_min < -1e-12 * q.norm() {
         return Err(bad("q", "positive semi-definite", q_min));
     }
     if (r - r.transpose()).norm() > sym_tol(r) {
         return Err(bad("r", "symmetric", (r - r.transpose()).norm()));
     }
-    let r_min = r.clone().symmetric_eigenvalues().min();
+    let r_min = super::bounded::symmetric_min_eigenvalue(r, "weight r")?;
     if !(r_min > 0.0) {
         return Err(bad("r", "positive definite (R > 0)", r_min));
     }
@@ -162,7 +164,7 @@ pub fn solve_care(
     let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
     rhs.view_mut((0, 0), (n, n)).copy_from(&(-(z.view((0, 0), (n, n)) + &eye)));
     rhs.view_mut((n, 0), (n, n)).copy_from(&(-z.view((n, 0), (n, n))));
-    let p = lhs.svd(true, true).solve(&rhs, 1e-14).map_err(|_| imaginary())?;
+    let p = super::bounded::svd_solve(&lhs, &rhs).ok_or_else(imaginary)?;
     let mut p = (&p + p.transpose()) * 0.5;
     // Newton-Kleinman polish from the (stabilising) sign-function solution.
     let mut res = care_residual(a, b, q, r, &p);
@@ -194,7 +196,7 @@ fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), ControlE
     let n = a.nrows();
     let m = b.ncols();
     let scale = a.norm().max(b.norm()).max(f64::MIN_POSITIVE);
-    for lambda in a.complex_eigenvalues().iter() {
+    for lambda in super::bounded::eigenvalues(a, "design matrix A")?.iter() {
         if lambda.re < -1e-9 * scale {
             continue;
         }
@@ -205,7 +207,7 @@ fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(), ControlE
                 Complex::new(b[(i, j - n)], 0.0)
             }
         });
-        let sv = pbh.singular_values();
+        let sv = super::bounded::singular_values(&pbh, "PBH matrix [A - lambda I, B]")?;
         if sv.min() < 1e-10 * scale {
             return Err(bad("(a, b)", "stabilisable (an eigenvalue with Re >= 0 is uncontrollable)", lambda.re));
         }

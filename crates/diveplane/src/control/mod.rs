@@ -4,6 +4,7 @@
 
 pub mod adaptive_predictive;
 pub mod adaptive_sliding;
+pub mod bounded;
 pub mod command;
 pub mod dorsal_only;
 pub mod feedforward;

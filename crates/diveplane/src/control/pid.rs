@@ -71,7 +71,8 @@ fn finite(name: &'static str, value: f64) -> Result<f64, ControlError> {
 pub(crate) fn target_poles(analysis: &LinearAnalysis, bandwidth: f64) -> Result<[Complex<f64>; 5], ControlError> {
     crate::param::positive("bandwidth_rad_s", bandwidth)?;
     let mut poles = [Complex::new(-bandwidth, 0.0); 5];
-    for (p, lambda) in poles.iter_mut().zip(analysis.a.complex_eigenvalues().iter()) {
+    let open_loop = super::bounded::eigenvalues_of(4, analysis.a.as_slice(), "design model's A")?;
+    for (p, lambda) in poles.iter_mut().zip(open_loop.iter()) {
         let re = -lambda.re.abs();
         *p = Complex::new(re.min(-bandwidth), lambda.im);
     }
@@ -103,7 +104,8 @@ pub(crate) fn place(a: &Matrix5, b: &Vector5, poles: &[Complex<f64>; 5]) -> Resu
     }
     let mut e5 = Vector5::zeros();
     e5[4] = 1.0;
-    let sv = ctrb.singular_values();
+    let sv =
+        super::bounded::singular_values(&DMatrix::from_column_slice(5, 5, ctrb.as_slice()), "controllability matrix")?;
     let ratio = sv.min() / sv.max().max(f64::MIN_POSITIVE);
     if !(ratio > 1e-14) {
         return Err(ControlError::Design {
@@ -121,7 +123,8 @@ fn tuned_feedback(analysis: &LinearAnalysis, bandwidth: f64) -> Result<(Vector5,
     let (a, b) = augmented_design(analysis);
     let k = place(&a, &b, &poles)?;
     let acl = a - b * k.transpose();
-    let abscissa = acl.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
+    let abscissa =
+        super::bounded::spectral_abscissa(&DMatrix::from_column_slice(5, 5, acl.as_slice()), "closed-loop matrix")?;
     if !(abscissa < 0.0) {
         return Err(ControlError::Design {
             reason: format!(

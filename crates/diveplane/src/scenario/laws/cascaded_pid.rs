@@ -3,8 +3,8 @@
 //! given in the file replaces the rule's value.
 
 use super::{
-    control_error, feedforward, gain, in_range, integral_max, invalid, no_feedforward, BuildContext, BuiltController,
-    ControllerKind, FeedforwardMode, ScenarioDepthLaw, BANDWIDTH_MAX,
+    control_error, feedforward, gain, integral_max, invalid, no_feedforward, BuildContext, BuiltController,
+    ControllerKind, FeedforwardMode, ScenarioDepthLaw, bandwidth,
 };
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
@@ -66,9 +66,9 @@ fn cascaded(
     spec: &CascadedPidSpec,
     analysis: &LinearAnalysis,
 ) -> Result<CascadedPid, ConfigError> {
-    in_range(path, "bandwidth_rad_s", spec.bandwidth_rad_s, 0.0, BANDWIDTH_MAX)?;
+    bandwidth(path, spec.bandwidth_rad_s)?;
     if !(spec.theta_max_rad > 0.0 && spec.theta_max_rad < std::f64::consts::FRAC_PI_2) {
-        return Err(invalid(path, "theta_max_rad", format!("must be in (0, pi/2), got {}", spec.theta_max_rad)));
+        return Err(invalid(path, "theta_max_rad", format!("must be in (0, pi/2), got {}", crate::config::number(spec.theta_max_rad))));
     }
     // The rule is needed only for the gains the file leaves out: a plant on which it fails
     // (a statically stable one can ask for kpt < 0) still flies explicit gains.

@@ -161,7 +161,10 @@ pub(crate) const GAIN_MAX: f64 = 1e6;
 /// (lambda_c <= 10 1/s gives time constants >= 0.1 s) is no derivative.
 pub(crate) const TAU_D_MAX_S: f64 = 10.0;
 /// Largest bandwidth of the baselines' tuning rule (rad/s): ten times the camber servo's
-/// 0.05 s lag.
+/// bandwidth (its 0.05 s lag, 20 rad/s). A faster loop asks for camber rates no fin gives,
+/// and it places poles so far out that the design's eigenvalue problems lose all accuracy
+/// (at 1e20 rad/s nalgebra's Schur iteration, uncapped, never returned; the design calls
+/// are now capped too, see `crate::control::bounded`).
 pub(crate) const BANDWIDTH_MAX: f64 = 200.0;
 
 fn invalid(path: &Path, field: &str, problem: String) -> ConfigError {
@@ -173,7 +176,11 @@ fn gain(path: &Path, field: &str, given: Option<f64>, rule: f64) -> Result<f64, 
     match given {
         None => Ok(rule),
         Some(v) if v.is_finite() && v.abs() <= GAIN_MAX => Ok(v),
-        Some(v) => Err(invalid(path, field, format!("must be finite with abs <= {GAIN_MAX:e}, got {v}"))),
+        Some(v) => Err(invalid(
+            path,
+            field,
+            format!("must be finite with abs <= {GAIN_MAX:e}, got {}", crate::config::number(v)),
+        )),
     }
 }
 
@@ -181,7 +188,33 @@ fn in_range(path: &Path, field: &str, v: f64, low_open: f64, high: f64) -> Resul
     if v > low_open && v <= high {
         Ok(v)
     } else {
-        Err(invalid(path, field, format!("must be in ({low_open}, {high}], got {v}")))
+        Err(invalid(
+            path,
+            field,
+            format!(
+                "must be in ({}, {}], got {}",
+                crate::config::number(low_open),
+                crate::config::number(high),
+                crate::config::number(v)
+            ),
+        ))
+    }
+}
+
+/// The tuning rule's `bandwidth_rad_s`, in (0, [`BANDWIDTH_MAX`]]: the error says why.
+pub(super) fn bandwidth(path: &Path, v: f64) -> Result<f64, ConfigError> {
+    if v > 0.0 && v <= BANDWIDTH_MAX {
+        Ok(v)
+    } else {
+        Err(invalid(
+            path,
+            "bandwidth_rad_s",
+            format!(
+                "{} rad/s is outside (0, {BANDWIDTH_MAX}] rad/s (ten times the camber servo's bandwidth, 1 / 0.05 s: \
+                 no fin follows a faster loop, and the pole placement is then ill-conditioned)",
+                crate::config::number(v)
+            ),
+        ))
     }
 }
 
@@ -201,6 +234,63 @@ fn feedforward(
         FeedforwardMode::None => Ok(None),
         FeedforwardMode::Reference => {
             ReferenceFeedforward::new(analysis).map(Some).map_err(|e| control_error(path, "controller", e))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::Scenario;
+    use std::path::PathBuf;
+
+    fn load(scenario: &str, set: &[(&str, &str)]) -> Result<Scenario, String> {
+        let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/comparison")).join(scenario);
+        let set: Vec<(String, String)> = set.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Scenario::load_with_overrides(&path, &set).map_err(|e| e.to_string())
+    }
+
+    /// A PID bandwidth of 1e20 rad/s once hung in nalgebra's uncapped Schur iteration
+    /// (`pid::tuned_feedback`): it is refused at load with its key, in scientific notation,
+    /// with the reason for the bound.
+    #[test]
+    fn a_pid_bandwidth_past_the_servo_is_refused_before_the_schur_iteration() {
+        for file in ["pid.toml", "cascaded_pid.toml"] {
+            for v in ["1e20", "1e100", "1e300", "201.0", "0.0", "-1.0", "nan", "inf"] {
+                let e = load(file, &[("controller.bandwidth_rad_s", v)]).unwrap_err();
+                assert!(e.contains("controller.bandwidth_rad_s") && e.contains("camber servo"), "{file} {v}: {e}");
+                assert!(!e.contains("00000000") && !e.contains('\n'), "{e}");
+            }
+            // The bound itself is not refused by the range (the design may still refuse it).
+            if let Err(e) = load(file, &[("controller.bandwidth_rad_s", "200.0")]) {
+                assert!(!e.contains("is outside") && !e.contains('\n'), "{file}: {e}");
+            }
+        }
+        let e = load("cascaded_pid.toml", &[("controller.theta_max_rad", "1e300")]).unwrap_err();
+        assert!(e.contains("controller.theta_max_rad") && e.contains("1e300"), "{e}");
+    }
+
+    /// The LQI's refusals once named the Riccati solver's matrices (`controller.a`,
+    /// `controller.q`, `controller.r`), not the `max_*` key given.
+    #[test]
+    fn lqi_refusals_name_the_max_key_not_the_riccati_matrices() {
+        for key in [
+            "max_depth_error_m",
+            "max_heave_velocity_m_s",
+            "max_pitch_rate_rad_s",
+            "max_pitch_rad",
+            "max_integral_m_s",
+            "max_camber_m",
+        ] {
+            for v in ["1e-300", "1e-7", "nan", "1e300", "0.0", "-1.0"] {
+                let e = load("lqi.toml", &[(&format!("controller.{key}"), v)]).unwrap_err();
+                // The key itself, or the six maxima together when their ratio is refused.
+                assert!(e.contains("field `controller.max_") && e.contains(key), "{key} = {v}: {e}");
+                assert!(!e.contains("controller.a") && !e.contains("controller.q") && !e.contains("controller.r`"));
+                assert!(!e.contains("00000000") && !e.contains('\n'), "{e}");
+            }
+        }
+        if let Err(e) = load("lqi.toml", &[("controller.max_camber_m", "1e-6")]) {
+            assert!(e.contains("max_camber_m") && !e.contains('\n'), "{e}");
         }
     }
 }

@@ -5,7 +5,7 @@
 
 use super::{
     control_error, feedforward, gain, in_range, integral_max, no_feedforward, BuildContext, BuiltController,
-    ControllerKind, FeedforwardMode, ScenarioDepthLaw, BANDWIDTH_MAX, TAU_D_MAX_S,
+    ControllerKind, FeedforwardMode, ScenarioDepthLaw, TAU_D_MAX_S, bandwidth,
 };
 use crate::analysis::LinearAnalysis;
 use crate::config::ConfigError;
@@ -63,7 +63,7 @@ impl ControllerKind for PidSpec {
 
 /// The depth PID of a `kind = "pid"` controller.
 fn pid(path: &Path, spec: &PidSpec, analysis: &LinearAnalysis) -> Result<DepthPid, ConfigError> {
-    in_range(path, "bandwidth_rad_s", spec.bandwidth_rad_s, 0.0, BANDWIDTH_MAX)?;
+    bandwidth(path, spec.bandwidth_rad_s)?;
     let rule =
         *DepthPid::tuned(analysis, spec.bandwidth_rad_s).map_err(|e| control_error(path, "controller", e))?.gains();
     let mut g = rule;

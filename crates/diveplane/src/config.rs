@@ -138,12 +138,36 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
     toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1).unwrap_or(0);
-        ConfigError::Parse {
-            file: path.to_path_buf(),
-            line,
-            message: e.message().split_whitespace().collect::<Vec<_>>().join(" "),
+        let mut message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+        if message.is_empty() {
+            message = unexplained_parse_error(text, line);
         }
+        ConfigError::Parse { file: path.to_path_buf(), line, message }
     })
+}
+
+/// The deepest nesting of arrays and tables a document may have: the TOML parser's own
+/// recursion limit (a file nested deeper is refused with "recursion limit exceeded"), which
+/// the Python bindings apply to dicts too.
+pub const MAX_NESTING: usize = 80;
+
+/// A message for a parse error the parser left empty: a NUL byte in a comment was refused
+/// with none (`x.toml:1: `). TOML allows no control character but tab in a comment or
+/// string, so the first such character on the line (or in the file) is named.
+fn unexplained_parse_error(text: &str, line: usize) -> String {
+    let bad = |c: char| c.is_control() && c != '\t' && c != '\n' && c != '\r';
+    let on_line =
+        text.split('\n').nth(line.saturating_sub(1)).and_then(|l| l.chars().position(bad).map(|col| (l, col)));
+    match on_line {
+        Some((l, col)) => {
+            let c = l.chars().nth(col).unwrap_or('\0');
+            format!("control character U+{:04X} at column {} is not allowed in TOML", c as u32, col + 1)
+        }
+        None => match text.chars().find(|&c| bad(c)) {
+            Some(c) => format!("control character U+{:04X} is not allowed in TOML", c as u32),
+            None => "invalid TOML".to_string(),
+        },
+    }
 }
 
 /// Sets the value at the dotted `path` of a TOML document (`controller.k1`), creating the
@@ -190,5 +214,28 @@ pub fn resolve_beside(base_file: &Path, relative: &Path) -> PathBuf {
         relative.to_path_buf()
     } else {
         base_file.parent().unwrap_or_else(|| Path::new(".")).join(relative)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A NUL byte in a comment was refused with an empty message (`x.toml:1: `).
+    #[test]
+    fn a_nul_byte_in_a_comment_is_named_not_an_empty_message() {
+        for text in ["#\0\n", "name = \"x\"\n# a \u{1} b\n"] {
+            let e = parse_toml::<toml::Table>(Path::new("x.toml"), text).unwrap_err().to_string();
+            assert!(e.starts_with("x.toml:") && e.contains("control character U+000"), "{e:?}");
+            assert!(!e.contains('\n'), "{e:?}");
+        }
+    }
+
+    #[test]
+    fn the_nesting_limit_is_the_parsers() {
+        let nested = |n: usize| format!("a = {}{}\n", "[".repeat(n), "]".repeat(n));
+        assert!(parse_toml::<toml::Table>(Path::new("x.toml"), &nested(MAX_NESTING - 2)).is_ok());
+        let e = parse_toml::<toml::Table>(Path::new("x.toml"), &nested(MAX_NESTING + 1)).unwrap_err();
+        assert!(e.to_string().contains("recursion limit"), "{e}");
     }
 }

@@ -33,7 +33,7 @@ pub struct ScenarioFile {
     pub waves: Option<WaveSpec>,
     /// A sea in the relative-velocity formulation: shorthand for a `[disturbance]` of
     /// `kind = "sea"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "table_only")]
     pub sea: Option<SeaState>,
     /// Disturbances by kind: one `[disturbance]` table, or several `[[disturbance]]`
     /// composed (`crate::disturbance`).
@@ -58,8 +58,72 @@ pub struct ScenarioFile {
     #[serde(default)]
     pub figure: FigureSpec,
     /// Values the paper prints for this run, keyed by summary metric.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "paper_values")]
     pub paper: BTreeMap<String, PaperValue>,
+}
+
+/// A table only: serde's derived structs also read a list positionally, so `sea = [25.0]`
+/// was once read as `hs_m = 25.0` and `sea = []` as the default sea.
+fn table_only<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    table(d, "a table (`[sea]` with named keys such as hs_m), not a list").map(Some)
+}
+
+/// `T` from a table (a map) only, never from a list; `expecting` says what was wanted.
+fn table<'de, D, T>(d: D, expecting: &str) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    serde::de::DeserializeSeed::deserialize(Table::<T>(expecting.to_string(), std::marker::PhantomData), d)
+}
+
+/// The seed and visitor of [`table`].
+struct Table<T>(String, std::marker::PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for Table<T> {
+    type Value = T;
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+        T::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+    }
+}
+
+impl<'de, T: Deserialize<'de>> serde::de::DeserializeSeed<'de> for Table<T> {
+    type Value = T;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<T, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+/// `[paper]`: each value a table, and a refusal names its key (`paper.max_camber_m`).
+fn paper_values<'de, D>(d: D) -> Result<BTreeMap<String, PaperValue>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    struct Values;
+    impl<'de> serde::de::Visitor<'de> for Values {
+        type Value = BTreeMap<String, PaperValue>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a `[paper]` table of metric = { value = ..., text = \"...\" }")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(key) = map.next_key::<String>()? {
+                let expecting =
+                    format!("`paper.{key}` as a table such as {{ value = 0.5, text = \"printed\" }}, not a list");
+                let t: PaperValueTable = map.next_value_seed(Table(expecting, std::marker::PhantomData))?;
+                out.insert(key, PaperValue { value: t.value, text: t.text });
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Values)
 }
 
 /// The command generator.
@@ -273,16 +337,30 @@ pub struct FigureSpec {
     pub layout: FigureLayout,
 }
 
-/// A value the paper prints (or withholds) for a summary metric.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+/// A value the paper prints (or withholds) for a summary metric: a table only
+/// (`max_camber_m = []` and `= [0.5, "printed"]` were once read positionally).
+#[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct PaperValue {
     /// The printed value, in the metric's unit; absent when withheld.
-    #[serde(default)]
     pub value: Option<f64>,
     /// How the paper states it.
-    #[serde(default)]
     pub text: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PaperValueTable {
+    #[serde(default)]
+    value: Option<f64>,
+    #[serde(default)]
+    text: Option<String>,
+}
+
+impl<'de> Deserialize<'de> for PaperValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let t: PaperValueTable = table(d, "a table such as { value = 0.5, text = \"printed\" }, not a list")?;
+        Ok(Self { value: t.value, text: t.text })
+    }
 }
 
 /// `[vehicle_computer]`: the law runs at a fixed period on the sensors' readings through an
@@ -336,4 +414,80 @@ pub enum EstimatorChoice {
     Ekf,
     /// The EKF with a wave oscillator on the pressure depth.
     WaveFilter,
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::Scenario;
+    use std::path::PathBuf;
+
+    fn root() -> PathBuf {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+    }
+
+    fn load(scenario: &str, set: &[(&str, &str)]) -> Result<Scenario, String> {
+        let set: Vec<(String, String)> = set.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        Scenario::load_with_overrides(&root().join(scenario), &set).map_err(|e| e.to_string())
+    }
+
+    /// A file with `[paper]` or `[sea]` edited, written beside the shipped one's folder.
+    fn edited(scenario: &str, edit: impl Fn(&str) -> String) -> Result<Scenario, String> {
+        let path = root().join(scenario);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let dir = std::env::temp_dir().join(format!("diveplane-file-{}-{}", std::process::id(), rand_suffix()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let vehicle_dir = path.parent().unwrap().join("../../vehicles").display().to_string();
+        let file = dir.join("edited.toml");
+        std::fs::write(
+            &file,
+            edit(&text).replace("\"../../vehicles", format!("{:?}", vehicle_dir).trim_end_matches('"')),
+        )
+        .unwrap();
+        let r = Scenario::load(&file).map_err(|e| e.to_string());
+        std::fs::remove_dir_all(&dir).ok();
+        r
+    }
+
+    fn rand_suffix() -> u64 {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static N: AtomicU64 = AtomicU64::new(0);
+        N.fetch_add(1, Ordering::Relaxed)
+    }
+
+    /// serde's derived structs read a list positionally: `sea = [25.0]` was `hs_m = 25`
+    /// and `sea = []` the default sea.
+    #[test]
+    fn a_sea_given_as_a_list_is_refused_not_read_positionally() {
+        for sea in ["[25.0]", "[]", "[0.5, 4.0]"] {
+            let e = load("scenarios/physical/fig3_nominal.toml", &[("sea", sea)]).unwrap_err();
+            assert!(e.contains("sea") && e.contains("not a list"), "{sea}: {e}");
+            assert!(!e.contains('\n'), "{e}");
+        }
+        assert!(load("scenarios/seas/physical_small.toml", &[]).is_ok());
+    }
+
+    #[test]
+    fn a_paper_value_given_as_a_list_is_refused_not_read_positionally() {
+        let file = "scenarios/paper/fig4_large.toml";
+        for v in ["[]", "[0.5, \"printed\"]", "0.5"] {
+            let e =
+                edited(file, |t| t.replace("max_camber_m = { text = \"[withheld]\" }", &format!("max_camber_m = {v}")))
+                    .unwrap_err();
+            assert!(e.contains("paper.max_camber_m"), "{v}: {e}");
+            assert!(!e.contains('\n'), "{e}");
+        }
+        assert!(edited(file, |t| t.to_string()).is_ok());
+    }
+
+    /// `f64::min` drops a NaN, so `foils.st_max = nan` once left the physical vehicle's own
+    /// limit in force: an invalid value in a scenario is an error, never shadowed.
+    #[test]
+    fn a_nan_foil_limit_is_refused_not_shadowed_by_the_vehicles() {
+        for key in ["foils.st_max", "foils.a_max_m"] {
+            for v in ["nan", "inf", "-1.0", "0.0"] {
+                let e = load("scenarios/seas/physical_small.toml", &[(key, v)]).unwrap_err();
+                assert!(e.contains(key), "{key} = {v}: {e}");
+            }
+        }
+    }
 }

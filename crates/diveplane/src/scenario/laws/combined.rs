@@ -141,6 +141,18 @@ fn build_foils(
             ));
         }
     }
+    // A scenario may tighten a vehicle limit, never loosen it, and its own value is checked
+    // first: `f64::min` drops a NaN, so `foils.st_max = nan` once left the vehicle's limit in
+    // force silently.
+    for (key, v) in [("foils.st_max", spec.st_max), ("foils.a_max_m", spec.a_max_m)] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(ConfigError::invalid(
+                path,
+                key,
+                format!("must be positive and finite, got {}", crate::config::number(v)),
+            ));
+        }
+    }
     let st_max = vehicle_limit(|f| &f.st_max).map_or(spec.st_max, |v| v.min(spec.st_max));
     let a_max = vehicle_limit(|f| &f.a_max).map_or(spec.a_max_m, |v| v.min(spec.a_max_m));
     let settings = FoilSettings {

@@ -7,7 +7,7 @@
 #![warn(missing_docs)]
 
 use diveplane::analysis::analyze_plant;
-use diveplane::config::{parse_toml, set_toml_path, ConfigError};
+use diveplane::config::{parse_toml, set_toml_path, ConfigError, MAX_NESTING};
 use diveplane::output::{panels, timeseries};
 use diveplane::scenario::{FigureLayout, RunResult, Scenario, ScenarioFile};
 use diveplane::vehicle::{VehicleModel, VehicleParams};
@@ -42,7 +42,56 @@ fn config_error(e: ConfigError) -> PyErr {
 }
 
 /// A Python value as TOML (`at` is its dotted key, for the error message).
+///
+/// Nesting is capped at the TOML parser's recursion limit ([`MAX_NESTING`], what the CLI
+/// refuses in a file) and a dict or list that contains itself is refused: both once
+/// recursed until the interpreter's stack overflowed (a segfault).
 fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> Result<toml::Value, String> {
+    to_toml_in(obj, at, &mut Vec::new())
+}
+
+/// [`to_toml`] with the containers being converted (their addresses), outermost first.
+fn to_toml_in(obj: &Bound<'_, PyAny>, at: &str, open: &mut Vec<usize>) -> Result<toml::Value, String> {
+    let container = obj.is_instance_of::<PyDict>() || obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>();
+    if container {
+        let name = if at.is_empty() { "the document".to_string() } else { format!("field `{at}`") };
+        let id = obj.as_ptr() as usize;
+        if open.contains(&id) {
+            return Err(format!("{name}: the value contains itself (a cycle); a document is a tree"));
+        }
+        if open.len() >= MAX_NESTING {
+            return Err(format!(
+                "{name}: nested deeper than {MAX_NESTING} levels (the TOML parser's recursion limit, as for a file)"
+            ));
+        }
+        open.push(id);
+        let v = container_to_toml(obj, at, open);
+        open.pop();
+        return v;
+    }
+    scalar_to_toml(obj, at)
+}
+
+fn container_to_toml(obj: &Bound<'_, PyAny>, at: &str, open: &mut Vec<usize>) -> Result<toml::Value, String> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in d.iter() {
+            let key: String = k.extract().map_err(|_| format!("field `{at}`: keys must be strings, got {k:?}"))?;
+            let child = if at.is_empty() { key.clone() } else { format!("{at}.{key}") };
+            table.insert(key, to_toml_in(&v, &child, open)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    let items: Vec<Bound<'_, PyAny>> = obj.try_iter().map_err(|e| e.to_string())?.flatten().collect();
+    let mut out = Vec::with_capacity(items.len());
+    for (i, v) in items.iter().enumerate() {
+        out.push(to_toml_in(v, &format!("{at}[{i}]"), open)?);
+    }
+    Ok(toml::Value::Array(out))
+}
+
+/// A value that is no dict, list or tuple as TOML.
+fn scalar_to_toml(obj: &Bound<'_, PyAny>, at: &str) -> Result<toml::Value, String> {
     if obj.is_instance_of::<PyBool>() {
         return obj.extract::<bool>().map(toml::Value::Boolean).map_err(|e| e.to_string());
     }
@@ -54,23 +103,6 @@ fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> Result<toml::Value, String> {
     }
     if let Ok(s) = obj.cast::<PyString>() {
         return Ok(toml::Value::String(s.to_string()));
-    }
-    if let Ok(d) = obj.cast::<PyDict>() {
-        let mut table = toml::Table::new();
-        for (k, v) in d.iter() {
-            let key: String = k.extract().map_err(|_| format!("field `{at}`: keys must be strings, got {k:?}"))?;
-            let child = if at.is_empty() { key.clone() } else { format!("{at}.{key}") };
-            table.insert(key, to_toml(&v, &child)?);
-        }
-        return Ok(toml::Value::Table(table));
-    }
-    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-        let items: Vec<Bound<'_, PyAny>> = obj.try_iter().map_err(|e| e.to_string())?.flatten().collect();
-        let mut out = Vec::with_capacity(items.len());
-        for (i, v) in items.iter().enumerate() {
-            out.push(to_toml(v, &format!("{at}[{i}]"))?);
-        }
-        return Ok(toml::Value::Array(out));
     }
     if obj.hasattr("__fspath__").unwrap_or(false) {
         let p: PathBuf = obj.extract().map_err(|e| format!("field `{at}`: {e}"))?;

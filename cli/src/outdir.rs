@@ -26,7 +26,9 @@ impl OutputDir {
     /// Writes straight into `target` (for `sweep --resume`, which continues the folder's own output).
     pub fn in_place(target: &Path) -> Result<Self> {
         let lock = FolderLock::acquire(target)?;
-        Ok(Self { lock, target: target.to_path_buf(), work: target.to_path_buf(), replaces: false, done: true })
+        let dir = Self { lock, target: target.to_path_buf(), work: target.to_path_buf(), replaces: false, done: true };
+        dir.remove_dead_writers_siblings();
+        Ok(dir)
     }
 
     /// Refuses a non-empty `target` unless `force`; with it, the output goes into a fresh
@@ -41,6 +43,7 @@ impl OutputDir {
             Ok(_) => {}
         }
         let lock = FolderLock::acquire(target)?;
+        remove_siblings(target, target, |pid| !process_alive(pid));
         let mut names: Vec<String> = std::fs::read_dir(target)
             .with_context(|| target.display().to_string())?
             .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
@@ -97,16 +100,15 @@ impl OutputDir {
     /// Removes the `.NAME.new-PID` and `.NAME.old-PID` folders that a killed `--force` run
     /// left beside `target`; called while `target` is locked, so no other writer has one.
     fn remove_stale_siblings(&self) {
-        let Ok((parent, name)) = Self::split(&self.target) else { return };
-        let Ok(entries) = std::fs::read_dir(&parent) else { return };
-        let (new, old) = (format!(".{name}.new-"), format!(".{name}.old-"));
-        for entry in entries.flatten() {
-            let n = entry.file_name().to_string_lossy().into_owned();
-            let pid = n.strip_prefix(&new).or_else(|| n.strip_prefix(&old));
-            if pid.is_some_and(|p| p.parse::<u32>().is_ok()) && entry.path() != self.work && entry.path().is_dir() {
-                let _ = std::fs::remove_dir_all(entry.path());
-            }
-        }
+        remove_siblings(&self.target, &self.work, |_| true);
+    }
+
+    /// Removes the siblings whose writer (the PID in the name) is no longer running: an
+    /// interrupted `paper --force` (SIGINT, SIGKILL) left a 50 MB `.NAME.new-PID`, and the
+    /// next run without `--force` is refused before any commit, so only this removes it.
+    /// Called on every acquisition of the lock; a live writer's folder is kept.
+    fn remove_dead_writers_siblings(&self) {
+        remove_siblings(&self.target, &self.work, |pid| !process_alive(pid));
     }
 
     /// Puts the new output in place of the old.
@@ -137,6 +139,53 @@ impl OutputDir {
         self.lock.moved();
         Ok(())
     }
+}
+
+/// Removes the `.NAME.new-PID` / `.NAME.old-PID` folders beside `target` (other than
+/// `work`) whose PID `remove` accepts.
+fn remove_siblings(target: &Path, work: &Path, remove: impl Fn(u32) -> bool) {
+    let Ok((parent, name)) = OutputDir::split(target) else { return };
+    let Ok(entries) = std::fs::read_dir(&parent) else { return };
+    let (new, old) = (format!(".{name}.new-"), format!(".{name}.old-"));
+    for entry in entries.flatten() {
+        let n = entry.file_name().to_string_lossy().into_owned();
+        let pid = n.strip_prefix(&new).or_else(|| n.strip_prefix(&old)).and_then(|p| p.parse::<u32>().ok());
+        if pid.is_some_and(&remove) && entry.path() != work && entry.path().is_dir() {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
+/// Whether a process with this PID runs (Linux: `/proc/PID`). Where that cannot be told
+/// (no `/proc`), every writer counts as alive and nothing is removed before a commit.
+fn process_alive(pid: u32) -> bool {
+    if pid == std::process::id() {
+        return true;
+    }
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return true;
+    }
+    proc.join(pid.to_string()).exists()
+}
+
+/// [`diveplane::output::write_atomic`], removing its temporary `.NAME.tmpPID` when the
+/// write fails (a full disk once left `.timeseries.csv.tmpPID` behind), the error naming
+/// `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    diveplane::output::write_atomic(path, bytes).map_err(|e| {
+        remove_temporary(path, "");
+        anyhow::anyhow!("{}: {e}", path.display())
+    })
+}
+
+/// Removes the temporary file that an atomic write of `path` (suffix `suffix`, e.g. `.png`)
+/// left behind, if any.
+pub fn remove_temporary(path: &Path, suffix: &str) {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let Some(name) = path.file_name().and_then(|n| n.to_str()) else { return };
+    let name = if suffix.is_empty() { name.to_string() } else { name.trim_end_matches(suffix).to_string() };
+    let _ = std::fs::remove_file(dir.join(format!(".{name}.tmp{}{suffix}", std::process::id())));
 }
 
 /// The file in a locked output folder that names the holder (removed on release).
@@ -326,6 +375,34 @@ mod tests {
         let dir = OutputDir::prepare(&out, true).unwrap();
         dir.commit().unwrap();
         assert_eq!(names(tmp.path()), [".out.new-x", "out"]);
+    }
+
+    /// A dead pid: one past the kernel's limit, which no process can have.
+    fn dead_pid() -> u32 {
+        std::fs::read_to_string("/proc/sys/kernel/pid_max")
+            .ok()
+            .and_then(|t| t.trim().parse::<u32>().ok())
+            .unwrap_or(4_194_304)
+            + 1
+    }
+
+    /// An interrupted `paper --force` left its `.NAME.new-PID` (and a `.diveplane.lock`);
+    /// the next run without `--force`, refused before any commit, once kept both.
+    #[test]
+    fn a_dead_writers_new_folder_and_lock_file_are_removed_by_the_next_run() {
+        let (tmp, out) = non_empty();
+        let dead = dead_pid();
+        let alive = std::process::id() as u64;
+        for stale in [format!(".out.new-{dead}"), format!(".out.old-{dead}")] {
+            std::fs::create_dir(tmp.path().join(stale)).unwrap();
+        }
+        // A running writer's folder (this test's parent is alive: pid 1 always is) is kept.
+        std::fs::create_dir(tmp.path().join(".out.new-1")).unwrap();
+        std::fs::write(out.join(LOCK_INFO), format!("pid {dead}: diveplane paper --force\n")).unwrap();
+        let e = OutputDir::prepare(&out, false).err().expect("refused without --force");
+        assert!(e.to_string().contains("already holds output"), "{e}");
+        assert_eq!(names(tmp.path()), [".out.new-1", "out"], "pid {alive}");
+        assert_eq!(names(&out), ["old.txt"], "the dead writer's lock file is gone");
     }
 
     #[test]

@@ -128,18 +128,34 @@ fn pitch_model_json(vehicle: &Path, o: &PitchOptions) -> Result<serde_json::Valu
         );
     }
     let model = VehicleModel::new(&params);
+    let coefficients = FoilCoefficientModel::from_vehicle(&params, vehicle)?;
+    // St is capped by the vehicle's `foils.st_max`; without it a tabulated foil is flown
+    // only over its table (an unlimited st_max once refused a valid vehicle with a
+    // 309-digit number, naming an `--st-max` flag that does not exist).
+    let limit = |get: fn(&diveplane::vehicle::FoilsParams) -> &Option<diveplane::vehicle::Param>| {
+        params.foils.as_ref().and_then(|f| get(f).as_ref()).map(|p| p.value)
+    };
+    let table_top = match &coefficients {
+        FoilCoefficientModel::Tabulated(t) => Some(t.range().1),
+        _ => None,
+    };
     let settings = FoilSettings {
         frequency_hz: o.frequency_hz,
         mode: o.mode,
         phase: 0.0,
         speed: params.reference.speed.value,
         st_star: o.st_star,
-        st_max: f64::MAX,
+        st_max: limit(|f| &f.st_max).or(table_top).unwrap_or(f64::MAX),
+        // The model at the operating point asked for, whatever the drive's travel.
         a_max: f64::MAX,
         tip_acceleration_max: f64::INFINITY,
     };
-    let foils = FoilPair::new(FoilCoefficientModel::from_vehicle(&params, vehicle)?, settings)
-        .map_err(|e| anyhow::anyhow!("--{}: {}", e.field.replace('_', "-"), e.problem))?;
+    let foils = FoilPair::new(coefficients, settings).map_err(|e| match e.field {
+        // The flags of this command.
+        "st_star" | "frequency_hz" => anyhow::anyhow!("--{}: {}", e.field.replace('_', "-"), e.problem),
+        // The rest come from the vehicle file.
+        field => anyhow::anyhow!("{}: field `foils.{field}`: {}", vehicle.display(), e.problem),
+    })?;
     let pm = PitchModel::new(&model, &foils, o.theta_star_deg.to_radians());
     Ok(serde_json::to_value(&pm)?)
 }

@@ -6,7 +6,6 @@ use crate::outdir::OutputDir;
 use crate::{comparison, render, report};
 use anyhow::{bail, Context, Result};
 use diveplane::analysis::LinearAnalysis;
-use diveplane::output;
 use diveplane::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -371,7 +370,7 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
     }
     text.push_str(REPORT_NOTES);
     let report_path = out.join("report.md");
-    output::write_atomic(&report_path, text.as_bytes()).with_context(|| report_path.display().to_string())?;
+    crate::outdir::write_atomic(&report_path, text.as_bytes())?;
     out_dir.commit()?;
     let report_path = shown.join("report.md");
     outln!("{}", report_path.display());

@@ -4,7 +4,7 @@
 use super::load_scenario;
 use crate::outdir::OutputDir;
 use crate::render;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use diveplane::output;
 use diveplane::scenario::{Scenario, Summary};
 use std::collections::BTreeMap;
@@ -127,19 +127,19 @@ fn write_run(
     let target = scenario.target_depth();
     let csv = output::timeseries::to_csv(&result.samples, scenario.closed_loop.diagnostics(), target)?;
     let csv_path = dir.join("timeseries.csv");
-    output::write_atomic(&csv_path, &csv).with_context(|| csv_path.display().to_string())?;
+    crate::outdir::write_atomic(&csv_path, &csv)?;
     let json = summary_json(&result.summary, overrides)?;
     let json_path = dir.join("summary.json");
-    output::write_atomic(&json_path, &json).with_context(|| json_path.display().to_string())?;
+    crate::outdir::write_atomic(&json_path, &json)?;
     if !result.cycles.is_empty() {
         let cycles_path = dir.join("cycles.csv");
         let text = output::timeseries::cycles_csv(&result.cycles, scenario.closed_loop.estimates())?;
-        output::write_atomic(&cycles_path, &text).with_context(|| cycles_path.display().to_string())?;
+        crate::outdir::write_atomic(&cycles_path, &text)?;
     }
     if !result.ticks.is_empty() {
         let ticks_path = dir.join("ticks.csv");
         let text = output::timeseries::ticks_csv(&result.ticks)?;
-        output::write_atomic(&ticks_path, &text).with_context(|| ticks_path.display().to_string())?;
+        crate::outdir::write_atomic(&ticks_path, &text)?;
     }
     let title = figure_title(scenario, overrides);
     let panels = output::panels::panels(scenario.file.figure.layout, &result.samples, &result.cycles);
@@ -175,7 +175,7 @@ pub(crate) fn run_into(
             let target = scenario.target_depth();
             let partial = dir.join("timeseries.partial.csv");
             let csv = output::timeseries::to_csv(&failure.partial, scenario.closed_loop.diagnostics(), target)?;
-            output::write_atomic(&partial, &csv).with_context(|| partial.display().to_string())?;
+            crate::outdir::write_atomic(&partial, &csv)?;
             let stopped = failure.partial.last().map_or(0.0, |s| s.t);
             let title = format!("{} (stopped at t = {stopped:.2} s)", figure_title(scenario, overrides));
             let panels = output::panels::panels(scenario.file.figure.layout, &failure.partial, &failure.cycles);

@@ -438,17 +438,42 @@ pub fn write_figure_boxes(dir: &Path, stem: &str, title: &str, panels: &[Panel])
     let height = ROW_HEIGHT * panels.len().div_ceil(2).max(1) as u32;
     draw(SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area(), title, panels, false)?;
     let svg_path = dir.join(format!("{stem}.svg"));
-    diveplane::output::write_atomic(&svg_path, svg.as_bytes()).map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    crate::outdir::write_atomic(&svg_path, svg.as_bytes()).map_err(|e| e.to_string())?;
     let png_path = dir.join(format!("{stem}.png"));
     let tmp = dir.join(format!(".{stem}.tmp{}.png", std::process::id()));
-    let boxes = draw(BitMapBackend::new(&tmp, (WIDTH, height)).into_drawing_area(), title, panels, true)?;
-    std::fs::rename(&tmp, &png_path).map_err(|e| format!("{}: {e}", png_path.display()))?;
-    Ok(boxes)
+    // A failed write (a full disk) once named no file and left the temporary PNG behind.
+    let drawn = draw(BitMapBackend::new(&tmp, (WIDTH, height)).into_drawing_area(), title, panels, true)
+        .map_err(|e| format!("{}: cannot write the figure: {e}", png_path.display()))
+        .and_then(|boxes| {
+            std::fs::rename(&tmp, &png_path).map_err(|e| format!("{}: {e}", png_path.display())).map(|()| boxes)
+        });
+    if drawn.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    drawn
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A PNG write that failed (a full disk) named no file and left `.figure.tmpPID.png`
+    /// behind: here the final rename fails, as a folder holds the PNG's name.
+    #[test]
+    fn a_failed_figure_write_names_the_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("figure.png/taken")).unwrap();
+        let series = Series { label: "z".into(), points: vec![(0.0, 0.0), (1.0, 1.0)], markers: false };
+        let panel = Panel { series: vec![series], ..Panel::default() };
+        let e = write_figure(dir.path(), "figure", "t", &[panel]).unwrap_err();
+        assert!(e.contains("figure.png"), "{e}");
+        let mut names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["figure.png", "figure.svg"], "no temporary left");
+    }
 
     #[test]
     fn figure_ticks_have_no_negative_zero_and_step_precision() {

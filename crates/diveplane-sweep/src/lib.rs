@@ -157,6 +157,12 @@ pub enum SweepError {
     },
 }
 
+/// What a `sweep.json` that cannot be read as a manifest is (a refusal once said only
+/// `EOF while parsing ...`).
+const MANIFEST_HINT: &str = "this sweep.json is truncated or not written by diveplane sweep (an interrupted copy?)";
+/// What `sweep-merge` needs.
+const MERGE_HINT: &str = "sweep-merge needs the --out folders of finished `diveplane sweep --shard K/N` runs";
+
 fn io_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Io { path: path.to_path_buf(), message: e.to_string() }
 }
@@ -258,7 +264,12 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
         let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
             io_err(&manifest_path, format!("{e}; --resume needs a directory from an earlier run of this sweep"))
         })?;
-        let old: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&manifest_path, e))?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
+            io_err(
+                &manifest_path,
+                format!("{e}; {MANIFEST_HINT}; --resume needs a directory from an earlier run of this sweep"),
+            )
+        })?;
         if old != manifest {
             return Err(SweepError::DifferentSweep {
                 dir: out.clone(),
@@ -452,8 +463,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
     let mut shards: Vec<(Manifest, PathBuf)> = Vec::with_capacity(dirs.len());
     for d in dirs {
         let mp = d.join("sweep.json");
-        let text = std::fs::read_to_string(&mp).map_err(|e| io_err(&mp, e))?;
-        let m: Manifest = serde_json::from_str(&text).map_err(|e| io_err(&mp, e))?;
+        let text = std::fs::read_to_string(&mp).map_err(|e| io_err(&mp, format!("{e}; {MERGE_HINT}")))?;
+        let m: Manifest =
+            serde_json::from_str(&text).map_err(|e| io_err(&mp, format!("{e}; {MANIFEST_HINT}; {MERGE_HINT}")))?;
         if let Some((f, _)) = shards.first() {
             let same = Manifest { shard: f.shard, ..m.clone() } == *f;
             if !same {
@@ -510,7 +522,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
         (0..count).zip(shards.iter().map(|s| s.0.shard.index).chain(std::iter::repeat(count))).find(|(i, k)| i != k)
     {
         if missing.0 < m.total {
-            return Err(SweepError::Ids { id: missing.0, total: m.total, problem: "sample ids are missing, first" });
+            // Named by a folder given: `sweep-merge m/s1` alone once said only that ids were missing.
+            let given: Vec<String> = shards.iter().map(|s| s.0.shard.index.to_string()).collect();
+            return Err(SweepError::DifferentSweep {
+                dir: shards[0].1.clone(),
+                problem: format!(
+                    "is shard {}/{count}, but shard {}/{count} is not among the folders given (shards given: {}): sweep-merge needs every shard's folder (sample ids are missing, first {} of 0..{})",
+                    shards[0].0.shard.index,
+                    missing.0,
+                    given.join(", "),
+                    missing.0,
+                    m.total
+                ),
+            });
         }
     }
     let layout = layout_of(&m);

@@ -348,7 +348,12 @@ impl FoilPair {
         if let FoilCoefficientModel::Tabulated(t) = &pair.model {
             let (lo, hi) = t.range();
             if st_max > hi || lo > 0.0 {
-                let problem = format!("the foil table covers St {lo}..{hi}; it must cover 0..st_max = {st_max}");
+                let problem = format!(
+                    "the foil table covers St {}..{}; it must cover 0..st_max = {}",
+                    crate::config::number(lo),
+                    crate::config::number(hi),
+                    crate::config::number(st_max)
+                );
                 return Err(ParamError::new("st_max", problem));
             }
         }

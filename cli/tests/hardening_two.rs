@@ -1,0 +1,80 @@
+//! Issue 21 (hardening, round two): refusals that named no file or key, and what a failed
+//! or interrupted writer left behind. Each test is named after the cause.
+
+mod common;
+
+use common::s;
+use std::path::Path;
+
+fn clean_error(args: &[&str], needles: &[&str]) -> String {
+    let out = common::cli_bounded(args);
+    let err = common::stderr(&out);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert!(!err.contains("panicked") && err.trim_end().lines().count() == 1, "{err}");
+    for n in needles {
+        assert!(err.contains(n), "{n:?} missing from {err}");
+    }
+    err
+}
+
+fn tiny_sweep(dir: &Path, samples: u32) -> std::path::PathBuf {
+    let base = common::root().join("sweeps/base_fig3_waves.toml");
+    let text = format!(
+        "name = \"tiny\"\nbase = {:?}\nsamples = {samples}\nseed = 3\nbatch_size = 2\n\n[[parameter]]\nname = \"plant.m_w\"\ndistribution = \"uniform\"\nmode = \"relative\"\nlow = -0.1\nhigh = 0.1\n",
+        base.to_str().unwrap()
+    );
+    let p = dir.join("tiny.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The TOML parser leaves the message of a NUL byte in a comment empty (`x.toml:1: `).
+#[test]
+fn a_nul_byte_in_a_comment_names_the_character_not_an_empty_message() {
+    let dir = common::tempdir();
+    let x = dir.path().join("x.toml");
+    std::fs::write(&x, b"#\x00\n").unwrap();
+    let err = clean_error(&["analyze", s(&x)], &["x.toml:1:", "control character U+0000"]);
+    assert!(!err.trim_end().ends_with(':'), "{err}");
+}
+
+/// One shard's folder alone once said only `sample ids are missing ...`; a truncated
+/// `sweep.json` said `EOF while parsing` without the hint the other refusals give.
+#[test]
+fn sweep_merge_of_a_lone_shard_or_a_truncated_manifest_names_the_folder_and_what_is_needed() {
+    let dir = common::tempdir();
+    let spec = tiny_sweep(dir.path(), 4);
+    let s1 = dir.path().join("s1");
+    let out = common::cli(&["sweep", s(&spec), "--out", s(&s1), "--shard", "1/2", "--threads", "1"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let merged = dir.path().join("merged");
+    clean_error(&["sweep-merge", s(&s1), "--out", s(&merged)], &[s(&s1), "shard 0/2", "every shard's folder"]);
+    let manifest = s1.join("sweep.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    std::fs::write(&manifest, &text[..text.len() / 2]).unwrap();
+    clean_error(&["sweep-merge", s(&s1), "--out", s(&merged)], &["sweep.json", "truncated", "sweep-merge needs"]);
+    clean_error(
+        &["sweep", s(&spec), "--out", s(&s1), "--shard", "1/2", "--resume"],
+        &["sweep.json", "truncated", "--resume needs"],
+    );
+}
+
+/// `analyze --pitch-model` on a tabulated-foil vehicle without `foils.st_max` once flew an
+/// unlimited st_max: it refused a valid vehicle with a 309-digit number and named an
+/// `--st-max` flag that does not exist. It now flies the table's range.
+#[test]
+fn pitch_model_of_a_tabulated_vehicle_without_st_max_flies_the_tables_range() {
+    let dir = common::tempdir();
+    let src = common::root().join("vehicles/physical.toml");
+    let text = std::fs::read_to_string(&src).unwrap();
+    let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("st_max =")).collect();
+    let v = dir.path().join("no_st_max.toml");
+    std::fs::write(&v, kept.join("\n")).unwrap();
+    std::fs::copy(common::root().join("vehicles/physical_foils.csv"), dir.path().join("physical_foils.csv")).unwrap();
+    let out = common::cli_bounded(&["analyze", s(&v), "--pitch-model", "--json"]);
+    let err = common::stderr(&out);
+    assert!(!err.contains("--st-max") && !err.contains("00000000"), "{err}");
+    assert!(out.status.success(), "{err}");
+    // A st_star past the table is refused with the flag that exists.
+    clean_error(&["analyze", s(&v), "--pitch-model", "--st-star", "1e300"], &["--st-star"]);
+}

@@ -69,6 +69,13 @@ const VALUES: &[&str] = &[
     "[1, 2]",
     "true",
     "{ value = 1 }",
+    // Issue 21: inline tables and lists for the new parts (a governor, a sea, a paper value).
+    "{ period_s = 1e-9 }",
+    "{ enabled = false, margin = nan }",
+    "{ hs_m = 25.0 }",
+    "[25.0]",
+    "[]",
+    "[0.5, \"printed\"]",
 ];
 
 /// Keys a `--set` may aim at (and some it may not).
@@ -104,8 +111,31 @@ const SET_KEYS: &[&str] = &[
     "actuators.camber_lag_s",
     "paper.max_camber_m.value",
     "sea.hs_m",
+    // Issue 21: seas, actuators, limits, PID/cascaded PID/LQI, governor, switching, inline tables.
+    "sea",
+    "sea.tp_s",
+    "sea.components",
+    "sea.heading_deg",
+    "command.governor",
+    "command.governor.period_s",
+    "controller.bandwidth_rad_s",
+    "controller.theta_max_rad",
+    "controller.kp",
+    "controller.tau_d_s",
+    "controller.integral_max_m_s",
+    "controller.max_depth_error_m",
+    "controller.max_pitch_rad",
+    "controller.max_camber_m",
+    "controller.switching",
+    "controller.pitch.extra",
+    "foils.st_max",
+    "actuators.camber_rate_max_m_s",
+    "paper.max_camber_m",
     "nonsense.key",
 ];
+
+/// The number of scenario templates of [`Job::Run`].
+const TEMPLATES: usize = 7;
 
 /// What a path field is replaced by.
 const PATHS: &[&str] =
@@ -125,7 +155,9 @@ enum Mutation {
 
 #[derive(Clone, Debug)]
 enum Job {
-    /// `run` a scenario (0: Fig. 3, 1: combined control, 2: the sweep base with dopri5).
+    /// `run` a scenario (0: Fig. 3, 1: combined control, 2: the sweep base with dopri5;
+    /// issue 21: 3-5 the PID, cascaded-PID and LQI comparison laws, 6 a sea on the physical
+    /// vehicle with its foil table).
     Run { template: usize },
     /// `analyze` the vehicle, optionally with the pitch model and its flags.
     Analyze { pitch: Option<(usize, usize)> },
@@ -177,7 +209,7 @@ fn damage() -> impl Strategy<Value = Damage> {
 
 fn job() -> impl Strategy<Value = Job> {
     prop_oneof![
-        5 => (0..3usize).prop_map(|template| Job::Run { template }),
+        5 => (0..TEMPLATES).prop_map(|template| Job::Run { template }),
         2 => prop::option::of((0..VALUES.len(), 0..3usize)).prop_map(|pitch| Job::Analyze { pitch }),
         1 => (0..VALUES.len()).prop_map(|target| Job::Calibrate { target }),
         2 => (0..5usize).prop_map(|threads| Job::Sweep { threads }),
@@ -335,11 +367,18 @@ fn sweep_text() -> String {
 
 /// Writes the case's files into `dir` and returns the command line.
 fn prepare(case: &Case, dir: &Path) -> Vec<String> {
-    let templates = [
+    let templates: [PathBuf; TEMPLATES] = [
         common::paper_scenario("fig3_nominal"),
         common::root().join("scenarios/combined/pitch_setpoint.toml"),
         common::root().join("sweeps/base_fig3_waves.toml"),
+        common::root().join("scenarios/comparison/pid.toml"),
+        common::root().join("scenarios/comparison/cascaded_pid.toml"),
+        common::root().join("scenarios/comparison/lqi.toml"),
+        common::root().join("scenarios/seas/physical_small.toml"),
     ];
+    // The physical vehicle (with its foil table) stays where it is; the mutations of
+    // `vehicle.toml` then leave these templates alone.
+    let physical = format!("vehicle = {:?}", common::root().join("vehicles/physical.toml").display().to_string());
     let template = match case.job {
         Job::Run { template } => template,
         Job::Sweep { .. } | Job::Resume { .. } => 2,
@@ -349,8 +388,10 @@ fn prepare(case: &Case, dir: &Path) -> Vec<String> {
         .unwrap()
         .replace("vehicle = \"../../vehicles/paper.toml\"", "vehicle = \"vehicle.toml\"")
         .replace("vehicle = \"../vehicles/paper.toml\"", "vehicle = \"vehicle.toml\"")
+        .replace("vehicle = \"../../vehicles/physical.toml\"", &physical)
         // Shorter runs, so that more cases fit in a minute; the limits are unchanged.
-        .replace("duration_s = 40.0", "duration_s = 8.0");
+        .replace("duration_s = 40.0", "duration_s = 8.0")
+        .replace("duration_s = 60.0", "duration_s = 8.0");
     let mut files = [std::fs::read_to_string(common::paper_vehicle()).unwrap(), scenario, sweep_text()];
     for m in &case.mutations {
         files[case.file] = apply(&files[case.file], m);

@@ -479,6 +479,22 @@ mod tests {
         assert!(edited(file, |t| t.to_string()).is_ok());
     }
 
+    /// A governor at 10 ms over a long run walked its 3,556-value response table 10^6 times
+    /// (hours of work for one run): bounded at load, naming the period.
+    #[test]
+    fn a_long_run_at_a_short_governor_period_is_refused_before_the_work() {
+        let set = [
+            ("command.governor", "{ period_s = 0.01 }"),
+            ("simulation.duration_s", "10000.0"),
+            ("simulation.sample_s", "0.05"),
+        ];
+        let e = load("scenarios/physical/fig3_nominal.toml", &set).unwrap_err();
+        assert!(e.contains("command.governor.period_s") && e.contains("governor work"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+        // The shipped period over the same run is fine.
+        assert!(load("scenarios/physical/fig3_nominal.toml", &set[1..]).is_ok());
+    }
+
     /// `f64::min` drops a NaN, so `foils.st_max = nan` once left the physical vehicle's own
     /// limit in force: an invalid value in a scenario is an error, never shadowed.
     #[test]

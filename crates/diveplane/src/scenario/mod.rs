@@ -51,6 +51,11 @@ pub const MAX_COMMAND_STEP: f64 = 0.5;
 /// longer follows a manoeuvre.
 pub const GOVERNOR_PERIOD_S: (f64, f64) = (0.01, 10.0);
 
+/// The most governor work of a run, updates x values of its camber-response table: a few
+/// seconds (the paper's 40 s run at the default 0.2 s period is 3.6e4; 1,000 s at 10 ms
+/// is 3.6e8).
+pub const MAX_GOVERNOR_WORK: f64 = 2e9;
+
 /// The largest damping ratio zeta_r of the second-order command: beyond it the command
 /// is so slow (time constant 2 zeta / omega) that it is no manoeuvre.
 pub const MAX_ZETA: f64 = 10.0;
@@ -314,6 +319,21 @@ impl Scenario {
                 "flap cycles (duration x frequency)",
                 sampling.t_end * f.frequency_hz(),
                 MAX_STEPS,
+            )?;
+        }
+        // The governor's updates are integration events, and each one walks its response
+        // table (horizon / period_s values): both bounded, so a long run at a short period
+        // cannot run for hours (issue 21).
+        if let (Some(g), CommandSpec::FourthOrder { governor, .. }) = (closed_loop.governor(), &file.command) {
+            let period = governor.map_or(GovernorSettings::default().period, |spec| spec.period_s);
+            let updates = sampling.t_end / period;
+            let table = ((16.0 / g.lambda()).min(120.0) / period).max(1.0);
+            limit("command.governor.period_s", "governor updates (duration / period_s)", updates, MAX_STEPS)?;
+            limit(
+                "command.governor.period_s",
+                "governor work (updates x response-table values)",
+                updates * table,
+                MAX_GOVERNOR_WORK,
             )?;
         }
         let integrator = match *s {

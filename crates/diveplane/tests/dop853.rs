@@ -25,15 +25,17 @@ fn max_z_diff(a: &[Sample], b: &[Sample]) -> f64 {
 }
 
 /// Solver statistics of fig3_nominal with DOP853 at rtol 1e-8, atol 1e-10, pinned as the
-/// Dormand-Prince ones are in engine.rs: 133 steps (Dormand-Prince: 307) at 15 evaluations
+/// Dormand-Prince ones are in engine.rs: 132 steps (Dormand-Prince: 307) at 15 evaluations
 /// each (12 stages, one being the last step's end derivative, the end point, and three for
-/// the dense output), 11 for each of the 33 rejections, and two at the start (the initial derivative and the first step's guess). The rejections alternate with
+/// the dense output), 11 for each of the 35 rejections, and two at the start (the initial
+/// derivative and the first step's guess). The rejections alternate with
 /// accepted steps from t = 14 s on, where the law's boundary layer makes the right-hand side
-/// too rough for the eighth-order estimate to scale as assumed.
+/// too rough for the eighth-order estimate to scale as assumed; that also makes the counts
+/// move with round-off (133, 33, 2360 before libm's sin and cos).
 #[test]
 fn fig3_dop853_statistics_are_pinned_and_it_meets_a_tight_run() {
     let (samples, st) = run_with(Integrator::Dop853(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() }));
-    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (133, 33, 2360), "{st:?}");
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (132, 35, 2367), "{st:?}");
     let (tight, _) = run_with(Integrator::Dop853(Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() }));
     let d = max_z_diff(&samples, &tight);
     assert!(d < 1e-7, "dop853 rtol 1e-8 against rtol 1e-12: {d:e}");

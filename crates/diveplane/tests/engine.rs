@@ -110,12 +110,14 @@ fn fig3_solver_statistics_are_pinned() {
 
 /// The same for the Section C wave at the sweeps' rtol 1e-6: the switching layer and the
 /// crossflow's |u|u make the right-hand side rough: the rule above took the rejections from
-/// 739 to 531 and the evaluations from 14,048 to 13,118.
+/// 739 to 531 and the evaluations from 14,048 to 13,118. The rough right-hand side also makes
+/// the step sequence move with round-off: the crossflow from the breadth moments gave 13,082
+/// evaluations and libm's sin and cos 13,130 (1,649 steps, 539 rejected).
 #[test]
 fn wave_solver_statistics_are_pinned() {
     let s = Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
     let st = s.run().unwrap().stats;
-    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1655, 531, 13118), "{st:?}");
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1649, 539, 13130), "{st:?}");
 }
 
 /// A law with more continuous states than the loop's fixed capacity is refused with the

@@ -117,8 +117,7 @@ where
             while let Some(key) = map.next_key::<String>()? {
                 let expecting =
                     format!("`paper.{key}` as a table such as {{ value = 0.5, text = \"printed\" }}, not a list");
-                let t: PaperValueTable = map.next_value_seed(Table(expecting, std::marker::PhantomData))?;
-                out.insert(key, PaperValue { value: t.value, text: t.text });
+                out.insert(key, map.next_value_seed(Table(expecting, std::marker::PhantomData))?);
             }
             Ok(out)
         }
@@ -356,30 +355,18 @@ pub struct FigureSpec {
     pub layout: FigureLayout,
 }
 
-/// A value the paper prints (or withholds) for a summary metric: a table only
-/// (`max_camber_m = []` and `= [0.5, "printed"]` were once read positionally).
-#[derive(Clone, Debug, Serialize, PartialEq)]
+/// A value the paper prints (or withholds) for a summary metric. A scenario file gives it as
+/// a table only (`paper_values`: `max_camber_m = []` and `= [0.5, "printed"]` were once
+/// read positionally).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct PaperValue {
     /// The printed value, in the metric's unit; absent when withheld.
+    #[serde(default)]
     pub value: Option<f64>,
     /// How the paper states it.
+    #[serde(default)]
     pub text: Option<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PaperValueTable {
-    #[serde(default)]
-    value: Option<f64>,
-    #[serde(default)]
-    text: Option<String>,
-}
-
-impl<'de> Deserialize<'de> for PaperValue {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let t: PaperValueTable = table(d, "a table such as { value = 0.5, text = \"printed\" }, not a list")?;
-        Ok(Self { value: t.value, text: t.text })
-    }
 }
 
 /// `[vehicle_computer]`: the law runs at a fixed period on the sensors' readings through an

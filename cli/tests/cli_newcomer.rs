@@ -1,7 +1,6 @@
 //! The newcomer's command line: output folders that never mix runs (`--force` replaces a
 //! folder whole, refusal without it), `--set` overrides recorded in summary.json, flags that
-//! behave the same everywhere, `paper` from any working directory, and an example in every
-//! `--help`.
+//! behave the same everywhere, and an example in every `--help`.
 
 mod common;
 
@@ -224,25 +223,6 @@ fn every_subcommand_is_listed_and_has_an_example() {
         assert!(help.contains("Example"), "{sub} --help has no example: {help}");
         assert!(help.contains(&format!("diveplane {sub} ")), "{sub}: the example runs {sub}");
     }
-}
-
-#[test]
-fn paper_runs_from_another_working_directory() {
-    let dir = common::tempdir();
-    let out = dir.path().join("paper");
-    let run = common::command().args(["paper", "--out", s(&out)]).current_dir(dir.path()).output().unwrap();
-    assert!(run.status.success(), "{}", stderr(&run));
-    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("## fig3_nominal"));
-    assert!(report.contains("## The physically sized vehicle"), "the default sections were found too");
-    assert!(out.join("wave_tradeoff.png").exists());
-    // A second run into the same folder is refused without --force.
-    let again = common::command()
-        .args(["paper", "--out", s(&out), "--scenarios", s(&common::root().join("scenarios/paper"))])
-        .output()
-        .unwrap();
-    assert!(!again.status.success());
-    assert!(stderr(&again).contains("--force"), "{}", stderr(&again));
 }
 
 fn tiny_sweep(dir: &Path, name: &str, samples: u32) -> std::path::PathBuf {

@@ -1,5 +1,5 @@
 //! The command line's outputs: `analyze --json`, `run` (CSV, summary, figures),
-//! `paper` (all six scenarios and the report), and a stopped run's message.
+//! `paper` (every section and the report, run once), and a stopped run's message.
 
 mod common;
 
@@ -64,26 +64,6 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
 }
 
 #[test]
-fn paper_runs_all_six_scenarios_and_reports_them() {
-    let dir = common::tempdir();
-    let out = cli(&[
-        "paper",
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--scenarios",
-        common::root().join("scenarios/paper").to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
-    for name in ["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"] {
-        assert!(dir.path().join(name).join("summary.json").exists(), "{name}");
-        assert!(report.contains(&format!("## {name}")), "{name}");
-    }
-    assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
-    assert!(!report.contains("failed"));
-}
-
-#[test]
 fn a_stopped_run_reports_time_and_state_and_keeps_its_samples() {
     let dir = common::tempdir();
     // A camber limit of 8 % of the free peak with the reference governor off: the unstable
@@ -124,37 +104,28 @@ fn analyze_pitch_model_prints_the_discrete_model() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("T_p"));
 }
 
+/// One `paper` run with the defaults, started from another working directory, checked for
+/// every section: `paper` takes minutes, so the suite runs it once.
 #[test]
-fn paper_reports_the_physical_vehicle_and_the_wave_tradeoff() {
+fn paper_runs_every_section_from_another_working_directory() {
     let dir = common::tempdir();
-    let root = common::root();
-    let arg = |p: &str| root.join(p).to_str().unwrap().to_string();
-    let (scenarios, combined, physical, tradeoff) = (
-        arg("scenarios/paper"),
-        arg("scenarios/combined"),
-        arg("scenarios/physical"),
-        arg("sweeps/wave_tradeoff.toml"),
-    );
-    let out = cli(&[
-        "paper",
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--scenarios",
-        &scenarios,
-        "--combined",
-        &combined,
-        "--physical",
-        &physical,
-        "--tradeoff",
-        &tradeoff,
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let out_dir = dir.path().join("paper");
+    let run =
+        common::command().args(["paper", "--out", out_dir.to_str().unwrap()]).current_dir(dir.path()).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
+    for name in ["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"] {
+        assert!(out_dir.join(name).join("summary.json").exists(), "{name}");
+        assert!(report.contains(&format!("## {name}")), "{name}");
+    }
+    assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
+    assert!(!report.contains("failed"));
+    // The default sections are found from any working directory.
     assert!(report.contains("## The physically sized vehicle, limits active"));
     assert!(report.contains("## Wave rejection against camber"));
-    assert!(dir.path().join("wave_tradeoff.png").exists());
+    assert!(out_dir.join("wave_tradeoff.png").exists());
     // Every physical run stays within its 40 mm fin.
-    for entry in std::fs::read_dir(dir.path()).unwrap() {
+    for entry in std::fs::read_dir(&out_dir).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_str().unwrap().to_string();
         if name.starts_with("physical_") {
@@ -163,6 +134,11 @@ fn paper_reports_the_physical_vehicle_and_the_wave_tradeoff() {
             assert!(s["max_camber_m"].as_f64().unwrap() <= 0.04 + 1e-12, "{name}");
         }
     }
+    // A second run into the same folder is refused without --force.
+    let scenarios = common::root().join("scenarios/paper");
+    let again = cli(&["paper", "--out", out_dir.to_str().unwrap(), "--scenarios", scenarios.to_str().unwrap()]);
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
     // An explicit section that does not exist is an error, not a silent skip.
     let missing = cli(&["paper", "--out", dir.path().join("x").to_str().unwrap(), "--combined", "/nonexistent"]);
     assert!(!missing.status.success());

@@ -78,3 +78,41 @@ fn pitch_model_of_a_tabulated_vehicle_without_st_max_flies_the_tables_range() {
     // A st_star past the table is refused with the flag that exists.
     clean_error(&["analyze", s(&v), "--pitch-model", "--st-star", "1e300"], &["--st-star"]);
 }
+
+/// A scenario's `[actuators]` replaced the vehicle's camber limits, so it could fly the
+/// physical 40 mm fin at 80 mm, a 10 ms servo or no limit at all. It may now only tighten.
+#[test]
+fn a_scenario_tightens_the_vehicles_camber_limits_and_never_loosens_them() {
+    let dir = common::tempdir();
+    let fig3 = common::root().join("scenarios/physical/fig3_nominal.toml");
+    let out = dir.path().join("o");
+    for (set, needles) in [
+        (
+            "actuators.camber_max_m=0.08",
+            &["actuators.camber_max_m", "0.08 m", "actuators.camber.max = 0.04 m", "physical.toml"][..],
+        ),
+        (
+            "actuators.camber_rate_max_m_s=1.0",
+            &["actuators.camber_rate_max_m_s", "actuators.camber.rate_max = 0.1 m/s"][..],
+        ),
+        ("actuators.camber_lag_s=0.01", &["actuators.camber_lag_s", "actuators.camber.lag = 0.05 s"][..]),
+        ("actuators.unlimited=true", &["actuators.unlimited", "never drop them"][..]),
+    ] {
+        let err = clean_error(&["run", s(&fig3), "--set", set, "--out", s(&out)], needles);
+        assert!(err.contains("fig3_nominal.toml"), "{err}");
+    }
+    // Tightening is a valid study: a 30 mm fin and a slower servo fly.
+    let ok = common::cli_bounded(&[
+        "run",
+        s(&fig3),
+        "--set",
+        "actuators.camber_max_m=0.03",
+        "--set",
+        "actuators.camber_lag_s=0.08",
+        "--out",
+        s(&out),
+    ]);
+    assert!(ok.status.success(), "{}", common::stderr(&ok));
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["max_camber_m"].as_f64().unwrap() <= 0.03 + 1e-12);
+}

@@ -185,7 +185,7 @@ pub struct ActuatorsSpec {
     /// First-order servo time constant (s).
     #[serde(default)]
     pub camber_lag_s: Option<f64>,
-    /// Leave the vehicle file's limits out altogether (the paper's unlimited fin).
+    /// States that the fin is ideal; refused on a vehicle with camber limits (a scenario tightens, never drops them).
     #[serde(default)]
     pub unlimited: bool,
 }

@@ -461,7 +461,9 @@ impl Scenario {
         self.closed_loop.plant()
     }
 
-    /// The camber actuator: the vehicle file's limits, each replaced by the scenario's.
+    /// The camber actuator: the vehicle file's limits, each tightened by the scenario's. A
+    /// scenario never loosens a limit of the vehicle it flies: a larger camber or rate limit, a
+    /// faster servo, or `unlimited` on a limited fin is an error naming both files' keys.
     fn camber_actuator(
         path: &Path,
         vehicle_path: &Path,
@@ -472,10 +474,47 @@ impl Scenario {
         let v = &nominal.actuators.camber;
         let spec = file.actuators.clone().unwrap_or_default();
         let from_vehicle = |a: &Option<crate::vehicle::Param>| a.as_ref().map(|p| p.value);
-        let pick = |s: Option<f64>, v: Option<f64>| if spec.unlimited { s } else { s.or(v) };
-        let max = pick(spec.camber_max_m, from_vehicle(&v.max));
-        let rate = pick(spec.camber_rate_max_m_s, from_vehicle(&v.rate_max));
-        let lag = pick(spec.camber_lag_s, from_vehicle(&v.lag));
+        let (v_max, v_rate, v_lag) = (from_vehicle(&v.max), from_vehicle(&v.rate_max), from_vehicle(&v.lag));
+        if spec.unlimited {
+            if let Some((key, _)) =
+                [("max", v_max), ("rate_max", v_rate), ("lag", v_lag)].iter().find(|(_, x)| x.is_some())
+            {
+                return Err(ConfigError::invalid(
+                    path,
+                    "actuators.unlimited",
+                    format!(
+                        "the vehicle {} sets actuators.camber.{key}, and a scenario may tighten a vehicle's limits but never drop them (for an ideal-fin study, fly a copy of the vehicle file without [actuators.camber])",
+                        vehicle_path.display()
+                    ),
+                ));
+            }
+        }
+        // (scenario key, vehicle key, scenario value, vehicle value, true when the scenario's
+        // value is looser: a larger limit or a shorter lag).
+        let checks = [
+            ("camber_max_m", "max", spec.camber_max_m, v_max, "m", false),
+            ("camber_rate_max_m_s", "rate_max", spec.camber_rate_max_m_s, v_rate, "m/s", false),
+            ("camber_lag_s", "lag", spec.camber_lag_s, v_lag, "s", true),
+        ];
+        for (key, vehicle_key, s, vv, unit, lower_is_looser) in checks {
+            let (Some(s), Some(vv)) = (s, vv) else { continue };
+            let looser = if lower_is_looser { s < vv } else { s > vv };
+            if looser {
+                return Err(ConfigError::invalid(
+                    path,
+                    format!("actuators.{key}"),
+                    format!(
+                        "{} {unit} loosens the vehicle's actuators.camber.{vehicle_key} = {} {unit} ({}): a scenario may only tighten a vehicle's limits",
+                        crate::config::number(s),
+                        crate::config::number(vv),
+                        vehicle_path.display()
+                    ),
+                ));
+            }
+        }
+        let max = spec.camber_max_m.or(v_max);
+        let rate = spec.camber_rate_max_m_s.or(v_rate);
+        let lag = spec.camber_lag_s.or(v_lag);
         let where_ = |field: &str| -> (PathBuf, String) {
             let scenario_field = match field {
                 "max_m" => ("actuators.camber_max_m", spec.camber_max_m.is_some()),

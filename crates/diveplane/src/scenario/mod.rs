@@ -263,6 +263,7 @@ impl Scenario {
             nominal: &nominal,
             nominal_model: &nominal_model,
             analysis: &analysis,
+            camber_lag_s: camber.lag(),
         };
         let laws::BuiltController { depth, pitch } = file.controller.build(&ctx)?;
         let closed_loop = ClosedLoop::new(plant_model, depth, command)

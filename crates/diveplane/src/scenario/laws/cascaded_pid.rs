@@ -55,6 +55,7 @@ fn default_theta_max() -> f64 {
 
 impl ControllerKind for CascadedPidSpec {
     fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError> {
+        bandwidth(ctx, self.bandwidth_rad_s)?;
         let law = cascaded(ctx.path, self, ctx.analysis)?;
         Ok(BuiltController { depth: ScenarioDepthLaw::new(law), pitch: None })
     }
@@ -66,7 +67,6 @@ fn cascaded(
     spec: &CascadedPidSpec,
     analysis: &LinearAnalysis,
 ) -> Result<CascadedPid, ConfigError> {
-    bandwidth(path, spec.bandwidth_rad_s)?;
     if !(spec.theta_max_rad > 0.0 && spec.theta_max_rad < std::f64::consts::FRAC_PI_2) {
         return Err(invalid(path, "theta_max_rad", format!("must be in (0, pi/2), got {}", crate::config::number(spec.theta_max_rad))));
     }

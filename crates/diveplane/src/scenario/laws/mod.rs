@@ -38,6 +38,8 @@ pub(crate) struct BuildContext<'a> {
     pub nominal_model: &'a VehicleModel,
     /// Its linear analysis.
     pub analysis: &'a LinearAnalysis,
+    /// The camber servo's time constant (s) as flown (the vehicle's, or the scenario's).
+    pub camber_lag_s: Option<f64>,
 }
 
 /// The caudal-foil half of a controller: the foils as flown, the pitch law, theta*(t) and
@@ -160,12 +162,15 @@ pub(crate) const GAIN_MAX: f64 = 1e6;
 /// Largest derivative-filter time constant (s): a filter slower than the command itself
 /// (lambda_c <= 10 1/s gives time constants >= 0.1 s) is no derivative.
 pub(crate) const TAU_D_MAX_S: f64 = 10.0;
-/// Largest bandwidth of the baselines' tuning rule (rad/s): ten times the camber servo's
-/// bandwidth (its 0.05 s lag, 20 rad/s). A faster loop asks for camber rates no fin gives,
-/// and it places poles so far out that the design's eigenvalue problems lose all accuracy
-/// (at 1e20 rad/s nalgebra's Schur iteration, uncapped, never returned; the design calls
-/// are now capped too, see `crate::control::bounded`).
+/// Largest bandwidth of the baselines' tuning rule on any fin (rad/s): ten times the
+/// physical fin's servo bandwidth (its 0.05 s lag, 20 rad/s). Past it the pole placement is so
+/// far out that the design's eigenvalue problems lose all accuracy (at 1e20 rad/s nalgebra's
+/// Schur iteration, uncapped, never returned; the design calls are now capped too, see
+/// `crate::control::bounded`).
 pub(crate) const BANDWIDTH_MAX: f64 = 200.0;
+/// A loop at most this many times faster than the camber servo (1 / lag): a faster loop asks
+/// for camber the fin does not give.
+pub(crate) const BANDWIDTH_PER_SERVO: f64 = 10.0;
 
 fn invalid(path: &Path, field: &str, problem: String) -> ConfigError {
     ConfigError::invalid(path, format!("controller.{field}"), problem)
@@ -201,19 +206,26 @@ fn in_range(path: &Path, field: &str, v: f64, low_open: f64, high: f64) -> Resul
     }
 }
 
-/// The tuning rule's `bandwidth_rad_s`, in (0, [`BANDWIDTH_MAX`]]: the error says why.
-pub(super) fn bandwidth(path: &Path, v: f64) -> Result<f64, ConfigError> {
-    if v > 0.0 && v <= BANDWIDTH_MAX {
+/// The tuning rule's `bandwidth_rad_s`, in (0, min([`BANDWIDTH_MAX`],
+/// [`BANDWIDTH_PER_SERVO`] / lag)] for the camber servo as flown: the error says why.
+pub(super) fn bandwidth(ctx: &BuildContext, v: f64) -> Result<f64, ConfigError> {
+    let (high, why) = match ctx.camber_lag_s {
+        Some(lag) if BANDWIDTH_PER_SERVO / lag < BANDWIDTH_MAX => (
+            BANDWIDTH_PER_SERVO / lag,
+            format!("{BANDWIDTH_PER_SERVO} times the camber servo's bandwidth, 1 / {} s: no fin follows a faster loop", crate::config::number(lag)),
+        ),
+        _ => (
+            BANDWIDTH_MAX,
+            "ten times a 0.05 s camber servo's bandwidth: no fin follows a faster loop, and the pole placement is then ill-conditioned".to_string(),
+        ),
+    };
+    if v > 0.0 && v <= high {
         Ok(v)
     } else {
         Err(invalid(
-            path,
+            ctx.path,
             "bandwidth_rad_s",
-            format!(
-                "{} rad/s is outside (0, {BANDWIDTH_MAX}] rad/s (ten times the camber servo's bandwidth, 1 / 0.05 s: \
-                 no fin follows a faster loop, and the pole placement is then ill-conditioned)",
-                crate::config::number(v)
-            ),
+            format!("{} rad/s is outside (0, {}] rad/s ({why})", crate::config::number(v), crate::config::number(high)),
         ))
     }
 }
@@ -267,6 +279,21 @@ mod tests {
         }
         let e = load("cascaded_pid.toml", &[("controller.theta_max_rad", "1e300")]).unwrap_err();
         assert!(e.contains("controller.theta_max_rad") && e.contains("1e300"), "{e}");
+    }
+
+    /// The bandwidth bound follows the servo as flown: a 0.5 s servo (a scenario may slow the
+    /// physical fin's 0.05 s one) allows 10 / 0.5 = 20 rad/s, not the 0.05 s servo's 200.
+    #[test]
+    fn the_pid_bandwidth_bound_is_ten_times_the_servo_flown() {
+        for file in ["pid.toml", "cascaded_pid.toml"] {
+            let slow = ("actuators.camber_lag_s", "0.5");
+            let e = load(file, &[slow, ("controller.bandwidth_rad_s", "25.0")]).unwrap_err();
+            assert!(
+                e.contains("controller.bandwidth_rad_s") && e.contains("(0, 20]") && e.contains("1 / 0.5 s"),
+                "{e}"
+            );
+            assert!(load(file, &[slow, ("controller.bandwidth_rad_s", "0.5")]).is_ok(), "{file}");
+        }
     }
 
     /// The LQI's refusals once named the Riccati solver's matrices (`controller.a`,

@@ -56,6 +56,7 @@ pub(super) fn default_bandwidth() -> f64 {
 
 impl ControllerKind for PidSpec {
     fn build(&self, ctx: &BuildContext) -> Result<BuiltController, ConfigError> {
+        bandwidth(ctx, self.bandwidth_rad_s)?;
         let law = pid(ctx.path, self, ctx.analysis)?;
         Ok(BuiltController { depth: ScenarioDepthLaw::new(law), pitch: None })
     }
@@ -63,7 +64,6 @@ impl ControllerKind for PidSpec {
 
 /// The depth PID of a `kind = "pid"` controller.
 fn pid(path: &Path, spec: &PidSpec, analysis: &LinearAnalysis) -> Result<DepthPid, ConfigError> {
-    bandwidth(path, spec.bandwidth_rad_s)?;
     let rule =
         *DepthPid::tuned(analysis, spec.bandwidth_rad_s).map_err(|e| control_error(path, "controller", e))?.gains();
     let mut g = rule;

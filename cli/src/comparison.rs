@@ -109,9 +109,12 @@ pub(crate) struct Cell {
     pub failures: Vec<String>,
 }
 
-/// Reads the spec, runs every cell on `threads` threads, and returns the cells in the
-/// spec's order (law, condition, plant).
-pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
+/// One run of the comparison: (law, tuned, condition, plant, law file, scenario).
+type Job = (String, bool, String, String, PathBuf, ScenarioFile);
+
+/// Reads the spec and every law file into the runs, in the spec's order (law, condition,
+/// plant, seed).
+fn jobs(spec_path: &Path) -> Result<Vec<Job>> {
     let spec: Spec = load_toml(spec_path)?;
     let mut jobs = Vec::new();
     let laws = spec.laws.iter().map(|l| (l, false)).chain(spec.tuned.iter().map(|l| (l, true)));
@@ -130,6 +133,38 @@ pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
             }
         }
     }
+    Ok(jobs)
+}
+
+/// Checks the spec and every law before anything runs: each file is read, and each law is
+/// built in its first condition and plant (a law that cannot be built there is a broken
+/// file, not a result of the comparison).
+pub(crate) fn check(spec_path: &Path) -> Result<()> {
+    let jobs = jobs(spec_path)?;
+    let runs = jobs.iter().map(|(_, _, c, p, path, file)| (path.as_path(), file, format!("condition {c}, plant {p}")));
+    build_each_law(&format!("law comparison {}", spec_path.display()), runs)
+}
+
+/// Builds the first run of each law file of `runs` (law file, scenario, where in the spec),
+/// so that a broken law stops `paper` before its first run.
+pub(crate) fn build_each_law<'a>(
+    spec: &str,
+    runs: impl Iterator<Item = (&'a Path, &'a ScenarioFile, String)>,
+) -> Result<()> {
+    let mut seen: Vec<&Path> = Vec::new();
+    for (path, file, place) in runs {
+        if !seen.contains(&path) {
+            seen.push(path);
+            Scenario::from_file(path, file.clone()).with_context(|| format!("{spec}: {place}"))?;
+        }
+    }
+    Ok(())
+}
+
+/// Reads the spec, runs every cell on `threads` threads, and returns the cells in the
+/// spec's order (law, condition, plant).
+pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<Vec<Cell>> {
+    let jobs = jobs(spec_path)?;
     let results: Vec<Result<(Summary, f64), String>> = in_parallel(&jobs, threads, |(_, _, _, _, path, file)| {
         let s = Scenario::from_file(path, file.clone()).map_err(|e| e.to_string())?;
         s.run().map(|r| (r.summary, camber_rms(&r.samples))).map_err(|f| f.error.to_string())

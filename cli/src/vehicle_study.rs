@@ -49,9 +49,12 @@ pub(crate) struct Cell {
     pub failures: Vec<String>,
 }
 
-/// Reads the spec, runs every cell on `threads` threads, and returns the cells in the
-/// spec's order (law, estimator, condition).
-pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<(Spec, Vec<Cell>)> {
+/// One run of the study: (law, estimator, condition, law file, scenario).
+type Job = (String, String, String, PathBuf, ScenarioFile);
+
+/// Reads the spec and every law file into the runs, in the spec's order (law, estimator,
+/// condition, seed).
+fn jobs(spec_path: &Path) -> Result<(Spec, Vec<Job>)> {
     let spec: Spec = load_toml(spec_path)?;
     let mut jobs = Vec::new();
     let nominal = Plant { name: "nominal".into(), scale: None };
@@ -86,6 +89,21 @@ pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<(Spec, Vec<Cell>)>
             }
         }
     }
+    Ok((spec, jobs))
+}
+
+/// Checks the spec and every law before anything runs: each file is read, and each law is
+/// built with its first estimator in its first condition.
+pub(crate) fn check(spec_path: &Path) -> Result<()> {
+    let (_, jobs) = jobs(spec_path)?;
+    let runs = jobs.iter().map(|(_, e, c, path, file)| (path.as_path(), file, format!("estimator {e}, condition {c}")));
+    crate::comparison::build_each_law(&format!("vehicle-computer study {}", spec_path.display()), runs)
+}
+
+/// Reads the spec, runs every cell on `threads` threads, and returns the cells in the
+/// spec's order (law, estimator, condition).
+pub(crate) fn run(spec_path: &Path, threads: usize) -> Result<(Spec, Vec<Cell>)> {
+    let (spec, jobs) = jobs(spec_path)?;
     let results: Vec<Result<Summary, String>> = in_parallel(&jobs, threads, |(_, _, _, path, file)| {
         let s = Scenario::from_file(path, file.clone()).map_err(|e| e.to_string())?;
         s.run().map(|r| r.summary).map_err(|f| f.error.to_string())

@@ -116,3 +116,42 @@ fn a_scenario_tightens_the_vehicles_camber_limits_and_never_loosens_them() {
     let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary["max_camber_m"].as_f64().unwrap() <= 0.03 + 1e-12);
 }
+
+/// `paper` read a broken law of the comparison only when that section began, after minutes
+/// of the other sections' runs. Every input is now read and built before the first run.
+#[test]
+fn paper_refuses_a_broken_comparison_law_before_its_first_run() {
+    let dir = common::tempdir();
+    let root = common::root();
+    let vehicles = root.join("vehicles");
+    let law = std::fs::read_to_string(root.join("scenarios/comparison/pid.toml"))
+        .unwrap()
+        .replace("../../vehicles", vehicles.to_str().unwrap())
+        .replace("bandwidth_rad_s = 0.5", "bandwidth_rad_s = 1e20");
+    assert!(law.contains("1e20"));
+    let law_path = dir.path().join("broken_pid.toml");
+    std::fs::write(&law_path, law).unwrap();
+    let spec = std::fs::read_to_string(root.join("sweeps/comparison.toml")).unwrap();
+    let mut lines: Vec<String> = Vec::new();
+    let mut skipping = false;
+    for line in spec.lines() {
+        if line.starts_with("laws = [") || line.starts_with("tuned = [") {
+            let key = if line.starts_with("laws") { "laws" } else { "tuned" };
+            let value = if key == "laws" { format!("[{:?}]", law_path.to_str().unwrap()) } else { "[]".into() };
+            lines.push(format!("{key} = {value}"));
+            skipping = !line.trim_end().ends_with(']');
+        } else if skipping {
+            skipping = !line.trim_end().ends_with(']');
+        } else {
+            lines.push(line.to_string());
+        }
+    }
+    let spec_path = dir.path().join("comparison.toml");
+    std::fs::write(&spec_path, lines.join("\n")).unwrap();
+    let out = dir.path().join("paper");
+    clean_error(
+        &["paper", "--out", s(&out), "--comparison", s(&spec_path)],
+        &["broken_pid.toml", "controller.bandwidth_rad_s", "1e20", "law comparison"],
+    );
+    assert!(!out.exists(), "nothing ran, and no output folder was made");
+}

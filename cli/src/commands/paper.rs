@@ -304,12 +304,36 @@ fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> 
     Ok(points)
 }
 
+/// Reads and builds every input of every section (scenario files, sweeps, the laws of the
+/// comparison and the study) before the first run, so that a broken file stops `paper` in
+/// seconds, not after the minutes of work before its section.
+fn check_inputs(files: &[PathBuf], sections: &PaperSections) -> Result<()> {
+    let mut scenarios = files.to_vec();
+    for dir in [&sections.combined, &sections.physical].into_iter().flatten() {
+        scenarios.extend(scenario_files(dir, &[])?);
+    }
+    for path in &scenarios {
+        Scenario::load(path)?;
+    }
+    if let Some(sweep) = &sections.tradeoff {
+        diveplane_sweep::check(sweep)?;
+    }
+    if let Some(spec) = &sections.comparison {
+        comparison::check(spec)?;
+    }
+    if let Some(spec) = &sections.vehicle_computer {
+        crate::vehicle_study::check(spec)?;
+    }
+    Ok(())
+}
+
 fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) -> Result<()> {
     let files =
         scenario_files(dir, &["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"])?;
     if files.is_empty() {
         bail!("{}: no scenario files", dir.display());
     }
+    check_inputs(&files, sections)?;
     let out_dir = OutputDir::prepare(shown, force)?;
     let out = out_dir.path();
     let (entries, analysis, mut failures) = run_all(&files, out, shown)?;

@@ -247,13 +247,24 @@ pub fn layout_of(m: &Manifest) -> Layout {
     Layout { params: m.params.clone(), metrics: m.metrics.clone() }
 }
 
-/// Runs (or resumes) a sweep into `opts.out`; returns the summary.
-pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
+/// Reads a sweep file, its base scenario and vehicle, and builds the base once: what [`run`]
+/// checks before its first run, for callers (`diveplane paper`) that check every input first.
+pub fn check(sweep_path: &Path) -> Result<(), SweepError> {
+    load_checked(sweep_path).map(|_| ())
+}
+
+fn load_checked(sweep_path: &Path) -> Result<(Plan, VehicleParams), SweepError> {
     let plan = Plan::load(sweep_path)?;
     let nominal =
         diveplane::config::load_referenced(&plan.base_path, "vehicle", &plan.base.vehicle, VehicleParams::load)?;
     // Build the base once so that a broken base scenario fails before any run.
     Scenario::from_parts(&plan.base_path, plan.base.clone(), nominal.clone())?;
+    Ok((plan, nominal))
+}
+
+/// Runs (or resumes) a sweep into `opts.out`; returns the summary.
+pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
+    let (plan, nominal) = load_checked(sweep_path)?;
     let manifest = manifest_for(&plan, opts.shard)?;
     let out = &opts.out;
     let manifest_path = out.join("sweep.json");

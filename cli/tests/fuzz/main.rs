@@ -135,7 +135,34 @@ const SET_KEYS: &[&str] = &[
 ];
 
 /// The number of scenario templates of [`Job::Run`].
-const TEMPLATES: usize = 7;
+const TEMPLATES: usize = 8;
+
+/// The templates a [`Job::Sweep`] sweeps over: the Fig. 3 wave base, the PID law on the
+/// physical vehicle, and a sea on the physical vehicle.
+const SWEEP_TEMPLATES: [usize; 3] = [2, 3, 6];
+
+/// Scenario keys a sweep's extra `[[grid]]` axis may aim at (issue 21: the new parts).
+const SWEEP_KEYS: &[&str] = &[
+    "sea.hs_m",
+    "sea.tp_s",
+    "sea.seed",
+    "command.governor.period_s",
+    "command.governor.margin",
+    "actuators.camber_max_m",
+    "actuators.camber_lag_s",
+    "actuators.camber_rate_max_m_s",
+    "controller.bandwidth_rad_s",
+    "controller.k1",
+    "foils.st_max",
+    "simulation.sample_s",
+    "plant.scale",
+    "nonsense.key",
+];
+
+/// The files a case writes, which its mutations may aim at (`Case::file`): the paper
+/// vehicle, the scenario, the sweep, and the physical vehicle with its foil table (issue
+/// 21: its `[actuators]`, `[sensors]` and the table CSV).
+const FILES: [&str; 5] = ["vehicle.toml", "scenario.toml", "sweep.toml", "physical.toml", "physical_foils.csv"];
 
 /// What a path field is replaced by.
 const PATHS: &[&str] =
@@ -157,14 +184,15 @@ enum Mutation {
 enum Job {
     /// `run` a scenario (0: Fig. 3, 1: combined control, 2: the sweep base with dopri5;
     /// issue 21: 3-5 the PID, cascaded-PID and LQI comparison laws, 6 a sea on the physical
-    /// vehicle with its foil table).
+    /// vehicle with its foil table, 7 Eq. 13 on its vehicle computer with sensors and EKF).
     Run { template: usize },
     /// `analyze` the vehicle, optionally with the pitch model and its flags.
     Analyze { pitch: Option<(usize, usize)> },
     /// `calibrate` Fig. 3 to a target.
     Calibrate { target: usize },
-    /// `sweep` a small sweep, with a thread count.
-    Sweep { threads: usize },
+    /// `sweep` a small sweep of `SWEEP_TEMPLATES[template]`, with a thread count, and with
+    /// a grid over `SWEEP_KEYS[key]` at two of `VALUES` when `axis` is given.
+    Sweep { threads: usize, template: usize, axis: Option<(usize, usize, usize)> },
     /// A small sweep stopped after `stop` batches, its output damaged, then `--resume`d.
     Resume { stop: usize, damage: Damage },
 }
@@ -181,7 +209,7 @@ enum Damage {
 #[derive(Clone, Debug)]
 struct Case {
     job: Job,
-    /// Which file the mutations apply to: 0 vehicle, 1 scenario, 2 sweep.
+    /// Which of `FILES` the mutations apply to.
     file: usize,
     mutations: Vec<Mutation>,
     sets: Vec<(usize, usize)>,
@@ -212,7 +240,8 @@ fn job() -> impl Strategy<Value = Job> {
         5 => (0..TEMPLATES).prop_map(|template| Job::Run { template }),
         2 => prop::option::of((0..VALUES.len(), 0..3usize)).prop_map(|pitch| Job::Analyze { pitch }),
         1 => (0..VALUES.len()).prop_map(|target| Job::Calibrate { target }),
-        2 => (0..5usize).prop_map(|threads| Job::Sweep { threads }),
+        2 => (0..5usize, 0..SWEEP_TEMPLATES.len(), prop::option::of((0..SWEEP_KEYS.len(), 0..VALUES.len(), 0..VALUES.len())))
+            .prop_map(|(threads, template, axis)| Job::Sweep { threads, template, axis }),
         2 => (0..2usize, damage()).prop_map(|(stop, damage)| Job::Resume { stop, damage }),
     ]
 }
@@ -220,7 +249,7 @@ fn job() -> impl Strategy<Value = Job> {
 fn case() -> impl Strategy<Value = Case> {
     (
         job(),
-        0..3usize,
+        0..FILES.len(),
         prop::collection::vec(mutation(), 0..3),
         prop::collection::vec((0..SET_KEYS.len(), 0..VALUES.len()), 0..2),
     )
@@ -357,12 +386,19 @@ fn exec(dir: &Path, args: &[String]) -> (Option<i32>, bool, String, String) {
 
 /// The small sweep of the harness: 1 plant x 2 wave amplitudes, one run per batch (a mutated
 /// base can make each run take up to the step budget, so the sweep is kept small).
-fn sweep_text() -> String {
-    std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml"))
+fn sweep_text(axis: Option<(usize, usize, usize)>) -> String {
+    let mut text = std::fs::read_to_string(common::root().join("sweeps/bench_1000.toml"))
         .unwrap()
         .replace("base = \"base_fig3_waves.toml\"", "base = \"scenario.toml\"")
         .replace("samples = 1000", "samples = 1")
-        .replace("batch_size = 500", "batch_size = 1")
+        .replace("batch_size = 500", "batch_size = 1");
+    if let Some((key, a, b)) = axis {
+        text.push_str(&format!(
+            "\n[[grid]]\nname = \"{}\"\nmode = \"absolute\"\nvalues = [{}, {}]\n",
+            SWEEP_KEYS[key], VALUES[a], VALUES[b]
+        ));
+    }
+    text
 }
 
 /// Writes the case's files into `dir` and returns the command line.
@@ -375,28 +411,36 @@ fn prepare(case: &Case, dir: &Path) -> Vec<String> {
         common::root().join("scenarios/comparison/cascaded_pid.toml"),
         common::root().join("scenarios/comparison/lqi.toml"),
         common::root().join("scenarios/seas/physical_small.toml"),
+        common::root().join("scenarios/vehicle_computer/eq13.toml"),
     ];
-    // The physical vehicle (with its foil table) stays where it is; the mutations of
-    // `vehicle.toml` then leave these templates alone.
-    let physical = format!("vehicle = {:?}", common::root().join("vehicles/physical.toml").display().to_string());
+    // The physical vehicle and its foil table are copied beside the scenario, as
+    // `physical.toml` (whose `table` names the copy), for their own mutations.
+    let physical = "vehicle = \"physical.toml\"";
     let template = match case.job {
         Job::Run { template } => template,
-        Job::Sweep { .. } | Job::Resume { .. } => 2,
+        Job::Sweep { template, .. } => SWEEP_TEMPLATES[template],
+        Job::Resume { .. } => 2,
         _ => 0,
+    };
+    let axis = match case.job {
+        Job::Sweep { axis, .. } => axis,
+        _ => None,
     };
     let scenario = std::fs::read_to_string(&templates[template])
         .unwrap()
         .replace("vehicle = \"../../vehicles/paper.toml\"", "vehicle = \"vehicle.toml\"")
         .replace("vehicle = \"../vehicles/paper.toml\"", "vehicle = \"vehicle.toml\"")
-        .replace("vehicle = \"../../vehicles/physical.toml\"", &physical)
+        .replace("vehicle = \"../../vehicles/physical.toml\"", physical)
         // Shorter runs, so that more cases fit in a minute; the limits are unchanged.
         .replace("duration_s = 40.0", "duration_s = 8.0")
         .replace("duration_s = 60.0", "duration_s = 8.0");
-    let mut files = [std::fs::read_to_string(common::paper_vehicle()).unwrap(), scenario, sweep_text()];
+    let vehicle = |name: &str| std::fs::read_to_string(common::root().join("vehicles").join(name)).unwrap();
+    let mut files =
+        [vehicle("paper.toml"), scenario, sweep_text(axis), vehicle("physical.toml"), vehicle("physical_foils.csv")];
     for m in &case.mutations {
         files[case.file] = apply(&files[case.file], m);
     }
-    for (name, text) in ["vehicle.toml", "scenario.toml", "sweep.toml"].iter().zip(&files) {
+    for (name, text) in FILES.iter().zip(&files) {
         std::fs::write(dir.join(name), text).unwrap();
     }
     let sets: Vec<String> =
@@ -412,7 +456,7 @@ fn prepare(case: &Case, dir: &Path) -> Vec<String> {
         Job::Calibrate { target } => {
             [a(&["calibrate", "scenario.toml", "--target-camber-mm", VALUES[*target]]), sets].concat()
         }
-        Job::Sweep { threads } => {
+        Job::Sweep { threads, .. } => {
             let t = ["1", "2", "0", "18446744073709551615", "-3"][*threads];
             a(&["sweep", "sweep.toml", "--out", "out", "--threads", t])
         }
@@ -483,7 +527,7 @@ fn run_case(case: &Case) -> (Outcome, Vec<String>, tempfile::TempDir) {
 fn save_reproducer(root: &Path, n: usize, case: &Case, args: &[String], outcome: &Outcome, dir: &Path) {
     let to = root.join(format!("{:05}-{}", n, outcome.class));
     std::fs::create_dir_all(&to).unwrap();
-    for name in ["vehicle.toml", "scenario.toml", "sweep.toml"] {
+    for name in FILES {
         let _ = std::fs::copy(dir.join(name), to.join(name));
     }
     let text = format!("{case:?}\n\ncd <this folder> && diveplane {}\n\n{}\n", args.join(" "), outcome.detail);

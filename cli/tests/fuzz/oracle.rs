@@ -143,9 +143,7 @@ pub(crate) fn classify(job: &Job, dir: &Path, code: Option<i32>, killed: bool, s
         1 => {
             let lines: Vec<&str> = stderr.lines().filter(|l| !l.starts_with("warning: ")).collect();
             let names_where =
-                ["vehicle.toml", "scenario.toml", "sweep.toml", "missing.toml", "/dev/", "out:", "out/", "--"]
-                    .iter()
-                    .any(|n| first.contains(n))
+                super::FILES.iter().chain(&["missing.toml", "/dev/", "out:", "out/", "--"]).any(|n| first.contains(n))
                     || first.contains(&dir.display().to_string());
             if lines.len() != 1 || !first.starts_with("error: ") || !names_where {
                 o("bad_error", stderr.to_string())

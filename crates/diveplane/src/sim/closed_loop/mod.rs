@@ -15,9 +15,8 @@
 //! adaptive stepper several times the steps. Everything is statically dispatched and the
 //! right-hand side allocates nothing.
 
-use super::driver::{integrate, Divergence, Monitored, Sampling, SimError};
-use super::integrator::{OdeSystem, StepStats, Stepper};
-use super::sampled::{Computer, SampledControl, TickRecord, MAX_DELAY_SAMPLES};
+use super::integrator::OdeSystem;
+use super::sampled::{Computer, SampledControl, MAX_DELAY_SAMPLES};
 use crate::control::{
     CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw,
     ReferenceGovernor, MAX_DIAGNOSTICS, MAX_ESTIMATES,
@@ -28,7 +27,12 @@ use crate::vehicle::{CamberActuator, FlowKinematics, Forcing, VehicleModel, STAT
 use diveplane_core::autopilot::Autopilot;
 
 mod computer;
+mod events;
+mod record;
+mod run;
 use nalgebra::SVector;
+pub use record::{CycleLog, Sample};
+pub use run::LoopRun;
 
 /// The largest loop state the name table holds (plant 4 + actuator 1 + law states + reference 4).
 pub const MAX_STATES: usize = 16;
@@ -38,51 +42,6 @@ pub type LoopState = SVector<f64, MAX_STATES>;
 
 /// The command generator's states, integrated with the loop.
 const REFERENCE_STATES: [&str; 4] = ["y_r", "y_r_d1", "y_r_d2", "y_r_d3"];
-
-/// One output sample, SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Sample {
-    /// Time (s).
-    pub t: f64,
-    /// Depth (m).
-    pub z: f64,
-    /// Heave velocity (m/s).
-    pub w: f64,
-    /// Pitch rate (rad/s).
-    pub q: f64,
-    /// Pitch (rad).
-    pub theta: f64,
-    /// The output the depth law controls (m): z_a = C~x for Eq. (56), z for Eq. (13).
-    pub z_a: f64,
-    /// Reference y_r the law tracks (m).
-    pub y_r: f64,
-    /// The command generator's reference (m); y_r lags it when a governor holds it back.
-    pub y_cmd: f64,
-    /// Camber applied by the actuator (m).
-    pub delta: f64,
-    /// Camber the law commanded (m).
-    pub delta_cmd: f64,
-    /// Whether the camber actuator was at a limit.
-    pub camber_at_limit: bool,
-    /// The depth law's own outputs, in [`DepthLaw::diagnostics`] order (zeros beyond).
-    pub diagnostics: [f64; MAX_DIAGNOSTICS],
-    /// Wave heave force f_d (N).
-    pub f_d: f64,
-    /// Wave pitch moment m_d (N m).
-    pub m_d: f64,
-    /// Fluid vertical velocity (m/s).
-    pub zdot_f: f64,
-    /// Foil normal force f_p (N).
-    pub f_p: f64,
-    /// Foil moment m_p (N m).
-    pub m_p: f64,
-    /// Strouhal numbers of the two foils.
-    pub st: [f64; 2],
-    /// Tip travels A_1, A_2 (m).
-    pub tip: [f64; 2],
-    /// Pitch set point theta* (rad).
-    pub theta_star: f64,
-}
 
 /// theta*(t): `initial` until `step_time`, then `initial + step` (rad, s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -104,28 +63,6 @@ impl PitchSetpoint {
             self.initial
         }
     }
-}
-
-/// What one flap cycle did, logged at its start t = k T_p.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CycleLog {
-    /// Cycle index k.
-    pub k: usize,
-    /// Time k T_p (s).
-    pub t: f64,
-    /// theta~(k) = theta - theta* (rad).
-    pub theta_err: f64,
-    /// St_1, St_2 applied over the cycle.
-    pub st: [f64; 2],
-    /// A_1, A_2 applied (m).
-    pub tip: [f64; 2],
-    /// Whether a limit clipped the request.
-    pub clipped: bool,
-    /// A-priori one-step prediction error (rad), from k = 1.
-    pub prediction_error: Option<f64>,
-    /// The pitch law's estimate after the update, in [`PitchLaw::estimates`] order (zeros
-    /// beyond).
-    pub estimate: [f64; MAX_ESTIMATES],
 }
 
 /// The discrete state the flap-cycle events update.
@@ -154,24 +91,6 @@ pub struct ClosedLoop<D, P = HeldFoils, W = Calm> {
     computer: Option<Box<Computer<D>>>,
     names: [&'static str; MAX_STATES],
     len: usize,
-}
-
-/// The result of a run.
-#[derive(Debug)]
-pub struct LoopRun {
-    /// Samples (up to a failure, if any).
-    pub samples: Vec<Sample>,
-    /// One entry per flap cycle (active pitch law only).
-    pub cycles: Vec<CycleLog>,
-    /// Cycles on which a foil limit clipped the request.
-    pub clip_count: usize,
-    /// Largest |estimate| of any adapted parameter (the depth law's [`DepthLaw::adapted`]
-    /// states, and the pitch law's estimate); 0 when there is none.
-    pub estimate_max_abs: f64,
-    /// One entry per control tick (sampled-data loops only).
-    pub ticks: Vec<TickRecord>,
-    /// Counters, or why the run stopped.
-    pub outcome: Result<StepStats, SimError>,
 }
 
 /// The law, the actuator and the disturbance at one instant: what the plant's rows and an
@@ -605,88 +524,6 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             theta_star: if self.foils.is_some() { self.setpoint.at(t) } else { 0.0 },
         })
     }
-
-    /// Runs the loop from plant state `initial`, sampling on `sampling`. The samples taken
-    /// before a failure are kept.
-    pub fn run<St: Stepper<MAX_STATES>>(&self, stepper: St, initial: [f64; 4], sampling: Sampling) -> LoopRun
-    where
-        Self: Clone,
-    {
-        let mut samples = Vec::with_capacity(sampling.count());
-        let mut run = self.run_observed(stepper, initial, sampling, |s| samples.push(*s));
-        run.samples = samples;
-        run
-    }
-
-    /// [`Self::run`] handing each output sample to `observe`, in time order, instead of
-    /// keeping it (the run's `samples` stay empty): what a sweep that needs only metrics runs.
-    pub fn run_observed<St: Stepper<MAX_STATES>>(
-        &self,
-        stepper: St,
-        initial: [f64; 4],
-        sampling: Sampling,
-        mut observe: impl FnMut(&Sample),
-    ) -> LoopRun
-    where
-        Self: Clone,
-    {
-        self.run_sampled(stepper, initial, sampling, |sys, t, x| {
-            observe(&sys.sample(t, x)?);
-            Ok(())
-        })
-    }
-
-    /// [`Self::run`] giving only the plant state `(t, [z, w, q, theta])` at each output time:
-    /// the law is not evaluated again at the samples (what a benchmark against a loop that
-    /// records only the state, or a user who needs only the trajectory, runs).
-    pub fn run_states<St: Stepper<MAX_STATES>>(
-        &self,
-        stepper: St,
-        initial: [f64; 4],
-        sampling: Sampling,
-        mut observe: impl FnMut(f64, [f64; 4]),
-    ) -> LoopRun
-    where
-        Self: Clone,
-    {
-        self.run_sampled(stepper, initial, sampling, |_, t, x| {
-            observe(t, [x[0], x[1], x[2], x[3]]);
-            Ok(())
-        })
-    }
-
-    fn run_sampled<St: Stepper<MAX_STATES>>(
-        &self,
-        stepper: St,
-        initial: [f64; 4],
-        sampling: Sampling,
-        mut at_sample: impl FnMut(&Self, f64, &LoopState) -> Result<(), ControlError>,
-    ) -> LoopRun
-    where
-        Self: Clone,
-    {
-        let x0 = self.initial_state(initial);
-        let off = self.offset();
-        let estimates: Vec<usize> =
-            if self.computer.is_some() { Vec::new() } else { self.depth.adapted().iter().map(|&i| off + i).collect() };
-        let mut estimates_max = 0.0f64;
-        let mut sys = self.clone();
-        sys.reset_computer(initial);
-        let (sys, outcome) = integrate(sys, stepper, x0, sampling, |sys, t, x| {
-            estimates_max = estimates.iter().fold(estimates_max, |m, &i| m.max(x[i].abs()));
-            at_sample(sys, t, x)
-        });
-        let rho_max = sys.cycles.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
-        let (ticks, computer_max) = sys.computer.map_or((Vec::new(), 0.0), |c| (c.log, c.adapted_max));
-        LoopRun {
-            samples: Vec::new(),
-            clip_count: sys.cycles.clip_count,
-            cycles: sys.cycles.log,
-            estimate_max_abs: estimates_max.max(rho_max).max(computer_max),
-            ticks,
-            outcome,
-        }
-    }
 }
 
 impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedLoop<D, P, W> {
@@ -699,85 +536,5 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedL
     }
     fn dimension(&self) -> usize {
         self.len
-    }
-}
-
-impl<D: DepthLaw, P: PitchLaw, W: Disturbance> Monitored<MAX_STATES> for ClosedLoop<D, P, W> {
-    fn state_names(&self) -> &[&'static str] {
-        &self.names[..self.len]
-    }
-    fn out_of_range(&self, x: &LoopState) -> Option<Divergence> {
-        let limit = self.plant.theta_max;
-        if x[3].abs() >= limit {
-            return Some(Divergence::PitchLimit { theta: x[3].abs(), limit });
-        }
-        self.disturbance.breached(x[0]).map(|depth| Divergence::Breached { depth })
-    }
-    fn actuator_at_limit(&self, t: f64, x: &LoopState) -> Option<&'static str> {
-        let ev = self.control_only(t, x).ok()?;
-        if self.camber.at_limit(ev.applied, ev.command.delta) {
-            return Some("camber");
-        }
-        self.cycles.log.last().filter(|c| c.clipped).map(|_| "foil")
-    }
-    fn next_event(&self) -> Option<f64> {
-        let cycle = self.next_cycle();
-        let governor = self.governor.as_ref().map(ReferenceGovernor::next_update);
-        let tick = self.computer.as_ref().map(|c| c.next_tick());
-        [cycle, governor, tick].into_iter().flatten().reduce(f64::min)
-    }
-    fn on_event(&mut self, t: f64, x: &LoopState) -> Result<(), ControlError> {
-        // Events within a hair of each other are one event, so no sliver step separates them.
-        let due = |te: f64| te <= t + 1e-9 * t.abs().max(1.0);
-        if self.next_cycle().is_some_and(due) {
-            self.flap_cycle(t, x);
-        }
-        // After the flap cycle, so that the law sees the Strouhal numbers of the new cycle.
-        if self.computer.as_ref().is_some_and(|c| due(c.next_tick())) {
-            self.computer_tick(t, x);
-        }
-        if self.governor.as_ref().is_some_and(|g| due(g.next_update())) {
-            let camber = self.control_only(t, x)?.command.delta;
-            if let Some(g) = self.governor.as_mut() {
-                g.update(camber);
-            }
-        }
-        Ok(())
-    }
-}
-
-impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
-    fn next_cycle(&self) -> Option<f64> {
-        let foils = self.foils.as_ref().filter(|_| self.pitch.is_active())?;
-        Some(self.cycles.next as f64 * foils.period())
-    }
-
-    fn flap_cycle(&mut self, t: f64, x: &LoopState) {
-        // On a vehicle computer the pitch law sees the latest estimate.
-        let theta = self.computer.as_ref().and_then(|c| c.estimate).map_or(x[3], |e| e.x[3]);
-        let theta_err = theta - self.setpoint.at(t);
-        let Some(foils) = &self.foils else { return };
-        let st_star = foils.st_star();
-        let req = self.pitch.cycle(theta_err);
-        let limited = req.st_deviation.map(|r| foils.limit(st_star + r));
-        let st = limited.map(|(s, _, _)| s);
-        let clipped = limited.iter().any(|l| l.2);
-        self.pitch.applied([st[0] - st_star, st[1] - st_star]);
-        let mut estimate = [0.0; MAX_ESTIMATES];
-        let n = self.pitch.estimates().len().min(MAX_ESTIMATES);
-        self.pitch.estimate_values(&mut estimate[..n]);
-        self.cycles.clip_count += usize::from(clipped);
-        self.cycles.st = st;
-        self.cycles.log.push(CycleLog {
-            k: self.cycles.next,
-            t,
-            theta_err,
-            st,
-            tip: st.map(|s| foils.tip_travel(s)),
-            clipped,
-            prediction_error: req.prediction_error,
-            estimate,
-        });
-        self.cycles.next += 1;
     }
 }

@@ -49,7 +49,11 @@ impl fmt::Display for LawError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::BStarTooSmall { b_star, threshold } => {
-                write!(f, "|b*(x)| = {b_star:.3e} fell below {threshold:.3e}: the law of Eq. (56) cannot be inverted")
+                // b* with its sign: the guard is on its magnitude, against a fraction of b*(0).
+                write!(
+                    f,
+                    "b*(x) = {b_star:.3e} crossed the guard abs(b*) > {threshold:.3e} (min_b_star_fraction of abs(b*(0))): the law of Eq. (56) divides by b* and cannot be evaluated"
+                )
             }
             Self::NonFinite { what } => write!(f, "{what} is not a finite number"),
         }

@@ -73,7 +73,7 @@ pub enum ControlError {
         reason: String,
     },
     /// b*(x) too small to invert.
-    #[error("|b*(x)| = {b_star:.3e} fell below {threshold:.3e}: the law of Eq. (56) cannot be inverted")]
+    #[error("{}", LawError::BStarTooSmall { b_star: *b_star, threshold: *threshold })]
     BStarTooSmall {
         /// b*(x).
         b_star: f64,

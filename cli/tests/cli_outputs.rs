@@ -79,7 +79,7 @@ fn paper_runs_all_six_scenarios_and_reports_them() {
         assert!(dir.path().join(name).join("summary.json").exists(), "{name}");
         assert!(report.contains(&format!("## {name}")), "{name}");
     }
-    assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
+    assert!(report.contains("(paper 0.02630)") && report.contains("not printed in the paper's text"));
     assert!(!report.contains("failed"));
 }
 

@@ -23,7 +23,7 @@ pub fn command(out: Option<PathBuf>, scenarios: Option<PathBuf>, given: Sections
     write_paper(&paths.scenarios, &sections, &paths.out, force)
 }
 
-const REPORT_NOTES: &str = r#"## Notes
+pub(crate) const REPORT_NOTES: &str = r#"## Notes
 
 - **Calibration.** One value is calibrated: `camber.camber_ref` in `vehicles/paper.toml`, the camber whose
   nondimensional value is 1, chosen so that the nominal Fig. 3 run peaks at the paper's delta_m = 26.3 mm
@@ -262,7 +262,7 @@ fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> 
                 oscillation_m: get(pp),
                 output_error_m: get(xi),
                 limit_fraction: get(metric("camber_limit_fraction")),
-                status: format!("{:?}", r.status).to_lowercase(),
+                status: r.status.as_str().to_string(),
             }
         })
         .collect();

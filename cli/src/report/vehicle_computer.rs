@@ -12,8 +12,10 @@ fn vc(s: &Summary) -> Option<&VehicleComputerMetrics> {
 /// What a cell's runs say: survived, finished with a demand no fin gives, or lost.
 fn verdict(c: &Cell, limit: f64) -> String {
     if !c.failures.is_empty() {
-        let why: String = c.failures[0].split(':').nth(1).unwrap_or("").chars().take(70).collect();
-        return format!("lost ({} of {}:{why})", c.failures.len(), c.failures.len() + c.runs.len());
+        // The message after the file name, whole words only, as one table cell.
+        let why = c.failures[0].split_once(": ").map_or(c.failures[0].as_str(), |(_, rest)| rest);
+        let why = super::cell(&super::clip(why, 120));
+        return format!("lost ({} of {}: {why})", c.failures.len(), c.failures.len() + c.runs.len());
     }
     let limited = c.runs.iter().any(|s| s.actuators.as_ref().is_some_and(|a| a.camber_max_m.is_some()));
     match largest(c, |s| vc(s).map(|v| v.camber_command_peak_m)) {

@@ -476,9 +476,13 @@ mod tests {
     fn a_paper_value_given_as_a_list_is_refused_not_read_positionally() {
         let file = "scenarios/paper/fig4_large.toml";
         for v in ["[]", "[0.5, \"printed\"]", "0.5"] {
-            let e =
-                edited(file, |t| t.replace("max_camber_m = { text = \"[withheld]\" }", &format!("max_camber_m = {v}")))
-                    .unwrap_err();
+            let e = edited(file, |t| {
+                t.replace(
+                    "max_camber_m = { text = \"not printed in the paper's text\" }",
+                    &format!("max_camber_m = {v}"),
+                )
+            })
+            .unwrap_err();
             assert!(e.contains("paper.max_camber_m"), "{v}: {e}");
             assert!(!e.contains('\n'), "{e}");
         }

@@ -499,3 +499,20 @@ fn every_output_column_is_documented_and_every_documented_one_is_written() {
         assert!(written.contains(c), "docs/formats.md documents column `{c}`, which no run writes");
     }
 }
+
+/// Every status a sweep row may hold is listed under `## Sweep outputs`, and summary.json
+/// counts each under that name.
+#[test]
+fn every_sweep_status_is_documented_and_counted() {
+    use diveplane_sweep::store::Status;
+    let text = doc();
+    let section = text.split("\n## Sweep outputs").nth(1).expect("docs/formats.md has a `## Sweep outputs` section");
+    let section = section.split("\n## ").next().unwrap();
+    let layout = diveplane_sweep::store::Layout { params: vec![], metrics: vec![], integer_params: vec![] };
+    let summary = serde_json::to_value(diveplane_sweep::stats::SweepSummary::new("x", &layout, &[])).unwrap();
+    for s in Status::ALL {
+        assert!(section.contains(&format!("| `{}` |", s.as_str())), "status `{}` is not documented", s.as_str());
+        assert!(summary[s.as_str()].is_number(), "summary.json has no count `{}`", s.as_str());
+    }
+    assert!(section.contains("`controller_failed`"));
+}

@@ -277,3 +277,26 @@ fn a_streamed_merge_equals_the_whole_sweep_and_refuses_damage_found_mid_stream()
         assert!(!d(name).exists(), "a refused merge writes nothing ({name})");
     }
 }
+
+/// A merge names every shard it lacks, and an unfinished shard's folder by its shard; after
+/// `--resume` the closing line counts the runs this call made apart from those kept.
+#[test]
+fn merge_names_missing_and_unfinished_shards_and_resume_counts_only_its_own_runs() {
+    let dir = common::tempdir();
+    let sweep = small_sweep(dir.path(), 7);
+    let d = |name: &str| dir.path().join(name);
+    for k in 0..3 {
+        ok(&["sweep", s(&sweep), "--out", s(&d(&format!("s{k}"))), "--shard", &format!("{k}/3")]);
+    }
+    fails(&["sweep-merge", s(&d("s0")), "--out", s(&d("m0"))], &["shard 1/3, 2/3 are not among", "shards given: 0"]);
+    std::fs::remove_file(d("s1/runs.parquet")).unwrap();
+    fails(
+        &["sweep-merge", s(&d("s0")), s(&d("s1")), s(&d("s2")), "--out", s(&d("m1"))],
+        &["s1", "shard 1/3 but no runs.parquet", "--shard 1/3 --resume"],
+    );
+
+    let o = cli(&["sweep", s(&sweep), "--out", s(&d("r")), "--stop-after-batches", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = ok(&["sweep", s(&sweep), "--out", s(&d("r")), "--resume"]);
+    assert!(err.contains("12 runs (") && err.contains(": 8 run in") && err.contains(", 4 already done"), "{err}");
+}

@@ -437,3 +437,33 @@ fn a_finished_resume_leaves_no_temporaries() {
         }
     }
 }
+
+/// A relative plant draw is stored as the factor the run used, and an integer target
+/// (`sea.seed`) as an integer column.
+#[test]
+fn columns_hold_the_factor_the_run_used_and_seeds_as_integers() {
+    let dir = common::tempdir();
+    let base = common::root().join("sweeps/base_fig3_waves.toml");
+    let text = format!(
+        "name = \"cols\"\nbase = {:?}\nsamples = 2\nseed = 3\nbatch_size = 4\n\n[[parameter]]\nname = \"plant.z_delta\"\ndistribution = \"uniform\"\nmode = \"relative\"\nlow = -0.25\nhigh = 0.25\n\n[[grid]]\nname = \"sea.seed\"\nmode = \"absolute\"\nvalues = [1, 2]\n",
+        base.to_str().unwrap()
+    );
+    let sweep = dir.path().join("cols.toml");
+    std::fs::write(&sweep, text).unwrap();
+    let out = dir.path().join("out");
+    diveplane_sweep::run(&sweep, &opts(out.clone(), 1, Shard { index: 0, count: 1 })).unwrap();
+    let layout = layout_of(&manifest(&out));
+    assert_eq!(layout.integer_params, vec!["sea.seed".to_string()]);
+    let plan = diveplane_sweep::plan::Plan::load(&sweep).unwrap();
+    let rows = read_table(&out.join("runs.parquet"), &layout).unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let draw = plan.values(r.id)[0];
+        assert_eq!(r.params[0], 1.0 + draw, "run {}: the factor, not the draw {draw}", r.id);
+        assert!((0.75..=1.25).contains(&r.params[0]));
+        assert!(r.params[1] == 1.0 || r.params[1] == 2.0);
+    }
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let seeds: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').nth(2).unwrap()).collect();
+    assert_eq!(seeds, ["1", "2", "1", "2"]);
+}

@@ -59,7 +59,11 @@ fn column_statistics_equal_row_statistics() {
 
 #[test]
 fn scatter_panels_are_thinned_without_aliasing_the_grid() {
-    let layout = Layout { params: vec!["waves.amplitude_scale".into()], metrics: vec!["max_camber_m".into()] };
+    let layout = Layout {
+        params: vec!["waves.amplitude_scale".into()],
+        metrics: vec!["max_camber_m".into()],
+        integer_params: vec![],
+    };
     // Run ids alternate between two grid points, as a sweep with a two-value grid does.
     let n = 4 * MAX_SCATTER_POINTS + 7;
     let rows: Vec<Row> = (0..n as u64)

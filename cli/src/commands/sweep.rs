@@ -53,12 +53,12 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
         stop_after_batches,
     };
     let t0 = std::time::Instant::now();
-    let outcome = diveplane_sweep::run(sweep, &opts);
+    let outcome = diveplane_sweep::run_counted(sweep, &opts);
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let summary = match outcome {
-        Ok(summary) => summary,
+    let (summary, counts) = match outcome {
+        Ok(done) => done,
         Err(diveplane_sweep::SweepError::Interrupted { done, total, .. }) => {
             // The fresh folder holds this sweep's finished batches: it replaces the old one
             // so that --resume can continue it.
@@ -72,12 +72,16 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
     };
     sweep_figures(dir.path(), &summary)?;
     dir.commit()?;
+    // The time is this call's: runs an earlier call left finished are counted apart.
+    let kept = if counts.kept > 0 { format!(", {} already done", counts.kept) } else { String::new() };
     eprintln!(
-        "{} runs ({} ok, {} diverged, {} error) in {:.2} s -> {}",
+        "{} runs ({} ok, {} diverged, {} controller_failed, {} error): {} run in {:.2} s{kept} -> {}",
         summary.runs,
         summary.ok,
         summary.diverged,
+        summary.controller_failed,
         summary.error,
+        counts.ran,
         t0.elapsed().as_secs_f64(),
         out.display()
     );

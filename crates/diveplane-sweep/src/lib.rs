@@ -71,6 +71,9 @@ pub struct Manifest {
     pub params: Vec<String>,
     /// Metric columns.
     pub metrics: Vec<String>,
+    /// The parameter columns stored as integers (absent in a sweep without any).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub integer_params: Vec<String>,
 }
 
 /// A progress callback: (runs done, runs of this shard, failed so far).
@@ -176,7 +179,9 @@ struct Runner<'a> {
 
 impl Runner<'_> {
     fn run(&self, id: u64) -> Row {
-        let params = self.plan.values(id);
+        let draws = self.plan.values(id);
+        // The row holds what the run used (a factor, a seed), not the raw draw.
+        let params = self.plan.recorded(&draws, self.nominal);
         let fail = |status, message: String| Row {
             id,
             params: params.clone(),
@@ -184,7 +189,7 @@ impl Runner<'_> {
             status,
             message,
         };
-        let file = match self.plan.scenario_file(&params, self.nominal) {
+        let file = match self.plan.scenario_file(&draws, self.nominal) {
             Ok(f) => f,
             Err(m) => return fail(Status::Error, m),
         };
@@ -198,7 +203,13 @@ impl Runner<'_> {
                 Row { id, metrics: summary.values(&self.metrics), params, status: Status::Ok, message: String::new() }
             }
             Err(error) => {
-                let status = if error.is_divergence() { Status::Diverged } else { Status::Error };
+                let status = if error.is_divergence() {
+                    Status::Diverged
+                } else if error.is_controller_failure() {
+                    Status::ControllerFailed
+                } else {
+                    Status::Error
+                };
                 fail(status, error.to_string())
             }
         }
@@ -222,6 +233,7 @@ fn manifest_for(plan: &Plan, shard: Shard) -> Result<Manifest, SweepError> {
         shard,
         params: plan.parameter_names(),
         metrics: metric_names(&plan.base),
+        integer_params: plan.integer_parameters(),
     })
 }
 
@@ -244,11 +256,25 @@ fn same_ids(rows: &[Row], expected: &[u64]) -> Result<(), String> {
 
 /// The layout of a manifest's tables.
 pub fn layout_of(m: &Manifest) -> Layout {
-    Layout { params: m.params.clone(), metrics: m.metrics.clone() }
+    Layout { params: m.params.clone(), metrics: m.metrics.clone(), integer_params: m.integer_params.clone() }
 }
 
 /// Runs (or resumes) a sweep into `opts.out`; returns the summary.
 pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
+    run_counted(sweep_path, opts).map(|(summary, _)| summary)
+}
+
+/// What one call of [`run_counted`] did: a `--resume` keeps the runs an earlier call made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunCounts {
+    /// Runs this call made.
+    pub ran: usize,
+    /// Runs found finished on disk and kept.
+    pub kept: usize,
+}
+
+/// [`run`], also telling the runs this call made from those it found done.
+pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSummary, RunCounts), SweepError> {
     let plan = Plan::load(sweep_path)?;
     let nominal =
         diveplane::config::load_referenced(&plan.base_path, "vehicle", &plan.base.vehicle, VehicleParams::load)?;
@@ -307,6 +333,7 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
     };
     let mut written = 0;
     let mut done = 0;
+    let mut kept = 0;
     for (b, batch) in batches.iter().enumerate() {
         let path = part_path(out, b);
         if path.exists() {
@@ -318,6 +345,7 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
             {
                 Ok(()) => {
                     done += batch.len();
+                    kept += batch.len();
                     finished.fetch_add(batch.len(), Ordering::Relaxed);
                     report(finished.load(Ordering::Relaxed));
                     continue;
@@ -349,7 +377,8 @@ pub fn run(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepSummary, Sweep
         written += 1;
         done += batch.len();
     }
-    finish(out, &manifest, &layout, &batches, opts.csv)
+    let summary = finish(out, &manifest, &layout, &batches, opts.csv)?;
+    Ok((summary, RunCounts { ran: done - kept, kept }))
 }
 
 /// Streams the parts into `runs.parquet` (one row group per part), optionally `runs.csv`,
@@ -518,29 +547,40 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepSummary, SweepError> {
             ),
         });
     }
-    if let Some(missing) =
-        (0..count).zip(shards.iter().map(|s| s.0.shard.index).chain(std::iter::repeat(count))).find(|(i, k)| i != k)
-    {
-        if missing.0 < m.total {
-            // Named by a folder given: `sweep-merge m/s1` alone once said only that ids were missing.
-            let given: Vec<String> = shards.iter().map(|s| s.0.shard.index.to_string()).collect();
-            return Err(SweepError::DifferentSweep {
-                dir: shards[0].1.clone(),
-                problem: format!(
-                    "is shard {}/{count}, but shard {}/{count} is not among the folders given (shards given: {}): sweep-merge needs every shard's folder (sample ids are missing, first {} of 0..{})",
-                    shards[0].0.shard.index,
-                    missing.0,
-                    given.join(", "),
-                    missing.0,
-                    m.total
-                ),
-            });
-        }
+    // Every shard that holds runs (index below the total) and is not among the folders given.
+    let given: std::collections::BTreeSet<u64> = shards.iter().map(|s| s.0.shard.index).collect();
+    let missing: Vec<u64> = (0..count.min(m.total)).filter(|i| !given.contains(i)).collect();
+    if let Some(first) = missing.first() {
+        // Named by a folder given: `sweep-merge m/s1` alone once said only that ids were missing.
+        let list: Vec<String> = missing.iter().map(|i| format!("{i}/{count}")).collect();
+        let given: Vec<String> = given.iter().map(u64::to_string).collect();
+        return Err(SweepError::DifferentSweep {
+            dir: shards[0].1.clone(),
+            problem: format!(
+                "is shard {}/{count}, but shard {} {} not among the folders given (shards given: {}): sweep-merge needs every shard's folder (sample ids are missing, first {first} of 0..{})",
+                shards[0].0.shard.index,
+                list.join(", "),
+                if missing.len() == 1 { "is" } else { "are" },
+                given.join(", "),
+                m.total
+            ),
+        });
     }
     let layout = layout_of(&m);
     let runs: Vec<PathBuf> = shards.iter().map(|(_, d)| d.join("runs.parquet")).collect();
     let mut readers = Vec::with_capacity(shards.len());
     for ((shard, d), path) in shards.iter().zip(&runs) {
+        if !path.exists() {
+            // A folder with its sweep.json but no table is a shard that has not finished.
+            let k = shard.shard.index;
+            return Err(SweepError::DifferentSweep {
+                dir: d.clone(),
+                problem: format!(
+                    "holds shard {k}/{count} but no runs.parquet: the shard has not finished; finish it with `diveplane sweep SWEEP --shard {k}/{count} --resume --out {}`",
+                    d.display()
+                ),
+            });
+        }
         let reader = store::TableReader::open(path, &layout, &fingerprint_of(shard))?;
         // Exactly this shard's ids, by the table's own record (the rows are checked against it
         // as they stream): a table of another shard, or of a truncated or extended run, is

@@ -281,6 +281,53 @@ impl Plan {
         out
     }
 
+    /// The value each parameter takes in the run, from its draw or grid value `values`: for
+    /// `plant.<coefficient>` the factor on the nominal coefficient, for
+    /// `waves.amplitude_scale` the factor on the amplitudes, for any other path the number
+    /// the scenario gets. These are the table's parameter columns (a relative draw of
+    /// -0.045 on a base factor of 1 is the factor 0.955).
+    pub fn recorded(&self, values: &[f64], nominal: &diveplane::vehicle::VehicleParams) -> Vec<f64> {
+        let axes = self.random.iter().chain(&self.grids);
+        axes.zip(values)
+            .map(|(axis, &x)| match (axis.name.strip_prefix("plant."), axis.mode) {
+                (Some(coef), Mode::Relative) => self.base.plant.scale.get(coef).copied().unwrap_or(1.0) * (1.0 + x),
+                (Some(coef), Mode::Absolute) => {
+                    let mut v = nominal.clone();
+                    match v.coefficient_mut(coef).map(|c| *c) {
+                        Some(n) if n != 0.0 => x / n,
+                        // The run is refused with the reason; the column keeps the value given.
+                        _ => x,
+                    }
+                }
+                (None, Mode::Absolute) => x,
+                (None, Mode::Relative) if axis.name == "waves.amplitude_scale" => 1.0 + x,
+                (None, Mode::Relative) => {
+                    let base =
+                        axis.name.split('.').try_fold(&self.base_value, |node, key| node.get(key)).and_then(number);
+                    base.map_or(x, |mut b| {
+                        set(&mut b, Mode::Relative, x);
+                        b
+                    })
+                }
+            })
+            .collect()
+    }
+
+    /// The parameters whose target the scenario schema takes only as an integer
+    /// (`sea.seed`, `sea.components`): absolute grids of whole numbers, stored as integers.
+    pub fn integer_parameters(&self) -> Vec<String> {
+        self.grids
+            .iter()
+            .filter(|g| g.mode == Mode::Absolute && !g.name.starts_with("plant.") && g.name != "waves.amplitude_scale")
+            .filter(|g| g.grid.iter().all(|v| v.fract() == 0.0 && v.abs() < 9.0e15))
+            .filter(|g| {
+                let mut v = self.base_value.clone();
+                override_value(&mut v, &g.name, Mode::Absolute, 0.5).is_ok() && v.try_into::<ScenarioFile>().is_err()
+            })
+            .map(|g| g.name.clone())
+            .collect()
+    }
+
     /// The base scenario with run `id`'s values applied.
     pub fn scenario_file(
         &self,

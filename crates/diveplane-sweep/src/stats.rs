@@ -65,7 +65,9 @@ pub struct SweepSummary {
     pub ok: usize,
     /// Runs that diverged.
     pub diverged: usize,
-    /// Runs that could not be built or evaluated.
+    /// Runs whose law could not be evaluated mid-run (e.g. a b* collapse of Eq. 56).
+    pub controller_failed: usize,
+    /// Runs whose input could not be built, or that used up their step budget.
     pub error: usize,
     /// Quantiles per metric.
     pub metrics: BTreeMap<String, Quantiles>,
@@ -246,6 +248,7 @@ impl SweepSummary {
             runs: table.runs()?,
             ok: count(Status::Ok),
             diverged: count(Status::Diverged),
+            controller_failed: count(Status::ControllerFailed),
             error: count(Status::Error),
             metrics,
             failure_rate,

@@ -29,6 +29,20 @@ impl<'a> ParquetColumns<'a> {
             let rows = usize::try_from(group.metadata().num_rows())
                 .map_err(|_| e(ParquetError::General("row count".into())))?;
             match group.get_column_reader(index).map_err(e)? {
+                // An integer parameter column (`sea.seed`), read as the numbers it holds.
+                ColumnReader::Int64ColumnReader(mut r) => {
+                    let mut ints = Vec::new();
+                    let mut read = 0;
+                    while read < rows {
+                        let (records, _, _) =
+                            r.read_records(rows - read, Some(&mut defs), None, &mut ints).map_err(e)?;
+                        if records == 0 {
+                            return Err(store_err(self.path, "a row group ends early"));
+                        }
+                        read += records;
+                    }
+                    values.extend(ints.into_iter().map(|v| v as f64));
+                }
                 ColumnReader::DoubleColumnReader(mut r) => {
                     let mut read = 0;
                     while read < rows {

@@ -28,16 +28,23 @@ pub enum Status {
     Ok,
     /// Diverged (non-finite state, theta limit, step too small).
     Diverged,
-    /// Could not be built or evaluated.
+    /// Stopped because its law could not be evaluated mid-run (e.g. b* of Eq. 56 collapsed):
+    /// a property of the run, not of the input.
+    ControllerFailed,
+    /// Its input could not be built into a run (bad input), or it used up its step budget.
     Error,
 }
 
 impl Status {
+    /// Every status, in the order summary.json counts them.
+    pub const ALL: [Status; 4] = [Self::Ok, Self::Diverged, Self::ControllerFailed, Self::Error];
+
     /// The text stored in the `status` column.
     pub fn as_str(&self) -> &'static str {
         match self {
             Self::Ok => "ok",
             Self::Diverged => "diverged",
+            Self::ControllerFailed => "controller_failed",
             Self::Error => "error",
         }
     }
@@ -45,6 +52,7 @@ impl Status {
         Some(match s {
             "ok" => Self::Ok,
             "diverged" => Self::Diverged,
+            "controller_failed" => Self::ControllerFailed,
             "error" => Self::Error,
             _ => return None,
         })
@@ -60,7 +68,7 @@ pub struct Row {
     pub params: Vec<f64>,
     /// Metric values (None when the run failed or the metric is undefined).
     pub metrics: Vec<Option<f64>>,
-    /// ok, diverged or error.
+    /// ok, diverged, controller_failed or error.
     pub status: Status,
     /// Why it failed (empty when ok).
     pub message: String,
@@ -73,6 +81,8 @@ pub struct Layout {
     pub params: Vec<String>,
     /// Metric names.
     pub metrics: Vec<String>,
+    /// The parameters whose target takes only integers (`sea.seed`): stored as INT64.
+    pub integer_params: Vec<String>,
 }
 
 /// A storage problem, with the file it concerns.
@@ -95,6 +105,11 @@ pub(crate) fn column_name(param: &str) -> String {
 }
 
 impl Layout {
+    /// Whether parameter `p` is stored as an integer.
+    pub fn is_integer(&self, p: &str) -> bool {
+        self.integer_params.iter().any(|q| q == p)
+    }
+
     /// All column names in order.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["run_id".to_string()];
@@ -108,7 +123,8 @@ impl Layout {
     fn schema(&self) -> String {
         let mut s = String::from("message runs {\n  REQUIRED INT64 run_id;\n");
         for p in &self.params {
-            s += &format!("  REQUIRED DOUBLE {};\n", column_name(p));
+            let kind = if self.is_integer(p) { "INT64" } else { "DOUBLE" };
+            s += &format!("  REQUIRED {kind} {};\n", column_name(p));
         }
         for m in &self.metrics {
             s += &format!("  OPTIONAL DOUBLE {m};\n");
@@ -242,8 +258,14 @@ impl TableWriter {
                 let ids: Vec<i64> = rows.iter().map(|r| r.id as i64).collect();
                 col.typed::<Int64Type>().write_batch(&ids, None, None).map_err(e)?;
             } else if index <= n_params {
-                let v: Vec<f64> = rows.iter().map(|r| r.params[index - 1]).collect();
-                col.typed::<DoubleType>().write_batch(&v, None, None).map_err(e)?;
+                if self.layout.is_integer(&self.layout.params[index - 1]) {
+                    // Whole numbers by construction (grid values of an integer target).
+                    let v: Vec<i64> = rows.iter().map(|r| r.params[index - 1] as i64).collect();
+                    col.typed::<Int64Type>().write_batch(&v, None, None).map_err(e)?;
+                } else {
+                    let v: Vec<f64> = rows.iter().map(|r| r.params[index - 1]).collect();
+                    col.typed::<DoubleType>().write_batch(&v, None, None).map_err(e)?;
+                }
             } else if index <= n_params + n_metrics {
                 let m = index - 1 - n_params;
                 let defs: Vec<i16> = rows.iter().map(|r| i16::from(r.metrics[m].is_some())).collect();
@@ -486,6 +508,7 @@ fn decode(
         }
         let num = |f: &Field| match f {
             Field::Double(v) => Some(*v),
+            Field::Long(v) => Some(*v as f64),
             _ => None,
         };
         let text = |f: &Field| match f {

@@ -132,6 +132,11 @@ impl SimError {
     pub fn is_divergence(&self) -> bool {
         matches!(self, Self::Diverged { .. } | Self::StepSizeTooSmall { .. })
     }
+    /// True for a run stopped by its controller (a law that could not be evaluated, such as
+    /// a b* collapse of Eq. 56): not a divergence of the state, and not bad input.
+    pub fn is_controller_failure(&self) -> bool {
+        matches!(self, Self::Fault { .. })
+    }
     /// The time the run stopped at, if it started.
     pub fn time(&self) -> Option<f64> {
         match self {

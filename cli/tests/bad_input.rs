@@ -147,3 +147,26 @@ fn settings_that_do_not_apply_are_refused() {
         assert_clean_error(&run_args(&s, &sub.join("out")), &["scenario.toml", &format!("unknown field `{field}`")]);
     }
 }
+
+/// `--set` type errors say "a number", not serde's `f64`; a `waves.*` override on a sea
+/// scenario names the table it would start and the `[sea]` keys the scenario has.
+#[test]
+fn set_errors_say_a_number_and_name_the_sea_keys() {
+    let dir = common::tempdir();
+    let out = dir.path().join("o");
+    let fig3 = common::root().join("scenarios/paper/fig3_nominal.toml");
+    let mut args = run_args(&fig3, &out);
+    args.extend(["--set", "controller.k1=two"]);
+    assert_clean_error(&args, &["fig3_nominal.toml", "controller.k1", "expected a number"]);
+    let out = cli(&args);
+    assert!(!stderr(&out).contains("f64"), "{}", stderr(&out));
+
+    let sea = common::root().join("scenarios/seas/physical_small.toml");
+    let out_p = dir.path().join("p");
+    let mut args = run_args(&sea, &out_p);
+    args.extend(["--set", "waves.frequency_rad_s=1"]);
+    assert_clean_error(
+        &args,
+        &["physical_small.toml", "waves.frequency_rad_s", "no [waves] table", "sea.tp_s", "decay_per_m"],
+    );
+}

@@ -134,11 +134,31 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
     parse_toml(path, &text)
 }
 
+/// serde's type names in a message said in words: `expected f64` says nothing to a user who
+/// wrote `k1 = "two"`.
+pub fn readable_types(message: &str) -> String {
+    let mut out = message.to_string();
+    for (rust, words) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected u64", "expected a whole number >= 0"),
+        ("expected u32", "expected a whole number >= 0"),
+        ("expected usize", "expected a whole number >= 0"),
+        ("expected u16", "expected a whole number >= 0"),
+        ("expected u8", "expected a whole number >= 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+    ] {
+        out = out.replace(rust, words);
+    }
+    out
+}
+
 /// Deserialises TOML text that came from `path`.
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
     toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1).unwrap_or(0);
-        let mut message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+        let mut message = readable_types(&e.message().split_whitespace().collect::<Vec<_>>().join(" "));
         if message.is_empty() {
             message = unexplained_parse_error(text, line);
         }
@@ -220,6 +240,17 @@ pub fn resolve_beside(base_file: &Path, relative: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rust_type_names_are_said_in_words() {
+        let e = parse_toml::<std::collections::BTreeMap<String, f64>>(Path::new("x.toml"), "k1 = \"two\"\n");
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("expected a number") && !e.contains("f64"), "{e}");
+        assert_eq!(
+            readable_types("invalid type: floating point `1.5`, expected u64"),
+            "invalid type: floating point `1.5`, expected a whole number >= 0"
+        );
+    }
 
     /// A NUL byte in a comment was refused with an empty message (`x.toml:1: `).
     #[test]

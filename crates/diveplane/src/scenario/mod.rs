@@ -194,6 +194,7 @@ impl Scenario {
     /// ```
     pub fn load_with_overrides(path: &Path, overrides: &[(String, String)]) -> Result<Self, ConfigError> {
         let mut value: toml::Value = load_toml(path)?;
+        let original = value.clone();
         for (key, text) in overrides {
             let parsed = crate::config::parse_override_value(text);
             // TOML refuses a float beyond f64 (1.8e308), which would otherwise read as a string.
@@ -204,10 +205,14 @@ impl Scenario {
                 .map_err(|e| ConfigError::invalid(path, key.clone(), format!("--set: {e}")))?;
         }
         let file: ScenarioFile = value.try_into().map_err(|e: toml::de::Error| {
+            if let Some((key, problem)) = new_wave_table(&original, overrides) {
+                return ConfigError::invalid(path, key, problem);
+            }
             // Name the overridden keys: the error is about one of them (the file loaded alone).
             let keys: Vec<&str> = overrides.iter().map(|(k, _)| k.as_str()).collect();
             let field = if keys.is_empty() { "--set".to_string() } else { format!("--set {}", keys.join(", ")) };
-            ConfigError::invalid(path, field, e.message().split_whitespace().collect::<Vec<_>>().join(" "))
+            let message = crate::config::readable_types(&e.message().split_whitespace().collect::<Vec<_>>().join(" "));
+            ConfigError::invalid(path, field, message)
         })?;
         Self::from_file(path, file)
     }
@@ -656,4 +661,28 @@ impl Scenario {
         }
         summary
     }
+}
+
+/// An override `waves.<key>` on a scenario without `[waves]` starts a new Section C wave
+/// table, which needs all of its keys: serde said only "missing field `decay_per_m`". The
+/// key and what the scenario expects instead, if that is the case.
+fn new_wave_table(original: &toml::Value, overrides: &[(String, String)]) -> Option<(String, String)> {
+    let (key, _) = overrides.iter().find(|(k, _)| k.starts_with("waves."))?;
+    if original.get("waves").is_some() {
+        return None;
+    }
+    let keys = "frequency_rad_s, decay_per_m, force_amplitude_n, force_phase_deg, moment_amplitude_nm, moment_phase_deg, fluid_velocity_amplitude_m_s and fluid_velocity_phase_deg";
+    let is_sea = |d: &toml::Value| d.get("kind").and_then(toml::Value::as_str) == Some("sea");
+    let has_sea = original.get("sea").is_some()
+        || match original.get("disturbance") {
+            Some(toml::Value::Array(list)) => list.iter().any(is_sea),
+            Some(d) => is_sea(d),
+            None => false,
+        };
+    let problem = if has_sea {
+        format!("--set: this scenario has no [waves] table; its waves are a [sea] (linear waves in the relative-velocity formulation), whose keys are sea.hs_m, sea.tp_s, sea.gamma, sea.seed, sea.heading_deg, sea.mean_depth_m (JONSWAP) or sea.height_m, sea.period_s (spectrum = \"regular\"): set one of those (docs/formats.md, `[sea]`); a [waves] table (the paper's Section C wave) needs all of {keys}")
+    } else {
+        format!("--set: this scenario has no [waves] table, and one made by --set needs all of {keys} (docs/formats.md, `[waves]`)")
+    };
+    Some((key.clone(), problem))
 }

@@ -173,6 +173,25 @@ impl Tabulated {
     }
 }
 
+/// The largest relative difference between a foil table's speed and the vehicle's before a
+/// warning: the forces go with U^2, so 5 % in speed is about 10 % in force.
+pub const TABLE_SPEED_TOLERANCE: f64 = 0.05;
+
+/// A warning when the vehicle's foil table was measured at a speed more than
+/// [`TABLE_SPEED_TOLERANCE`] away from the vehicle's U (`reference.speed`).
+pub fn table_speed_warning(params: &crate::vehicle::VehicleParams) -> Option<String> {
+    let f = params.foils.as_ref()?;
+    let measured = f.measured_at_speed.as_ref()?.value;
+    let u = params.reference.speed.value;
+    if matches!(f.model, crate::vehicle::FoilModelKind::Tabulated) && (measured - u).abs() > TABLE_SPEED_TOLERANCE * u {
+        let table = f.table.as_deref().map_or_else(|| "the foil table".to_string(), |t| t.display().to_string());
+        return Some(format!(
+            "foils.table {table} was measured at {measured} m/s (foils.measured_at_speed), but the vehicle flies at U = {u} m/s (reference.speed): its forces, which go with the square of the speed, are used as they are"
+        ));
+    }
+    None
+}
+
 impl FoilCoefficientModel {
     /// Builds the model a vehicle file describes; `vehicle_file` locates a relative table.
     pub fn from_vehicle(params: &crate::vehicle::VehicleParams, vehicle_file: &Path) -> Result<Self, ConfigError> {
@@ -444,6 +463,20 @@ impl FoilPair {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_table_flown_at_another_speed_is_warned_naming_both() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/physical.toml");
+        let mut v = crate::vehicle::VehicleParams::load(&path).unwrap();
+        assert_eq!(table_speed_warning(&v), None, "the table's own speed");
+        v.reference.speed.value = 3.7;
+        assert_eq!(table_speed_warning(&v), None, "within 5 %");
+        v.reference.speed.value = 2.0;
+        let w = table_speed_warning(&v).unwrap();
+        assert!(w.contains("3.6 m/s") && w.contains("U = 2 m/s") && w.contains("physical_foils.csv"), "{w}");
+        v.foils.as_mut().unwrap().measured_at_speed = None;
+        assert_eq!(table_speed_warning(&v), None, "a table without its speed says nothing");
+    }
 
     #[test]
     fn quasi_steady_slopes_match_differences_and_are_nonzero_at_the_operating_point() {

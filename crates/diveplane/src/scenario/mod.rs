@@ -283,6 +283,9 @@ impl Scenario {
             closed_loop = closed_loop.with_governor(g).map_err(|e| control_error(path, "command.governor", e))?;
         }
         let mut warnings = Vec::new();
+        if closed_loop.foils().is_some() {
+            warnings.extend(crate::foils::table_speed_warning(&nominal));
+        }
         if let Some(vc) = &file.vehicle_computer {
             let control = vehicle_computer::build(path, &vehicle_path, vc, &nominal, &nominal_model, initial)?;
             closed_loop =

@@ -216,6 +216,10 @@ pub struct FoilsParams {
     /// CSV table relative to the vehicle file (tabulated model).
     #[serde(default)]
     pub table: Option<std::path::PathBuf>,
+    /// The forward speed the table was measured or computed at (m/s); a table's forces hold
+    /// at its own speed only, so a vehicle flying at another one is warned.
+    #[serde(default)]
+    pub measured_at_speed: Option<Param>,
     /// Largest Strouhal number the foil drive reaches [-].
     #[serde(default)]
     pub st_max: Option<Param>,

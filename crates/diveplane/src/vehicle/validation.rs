@@ -35,6 +35,7 @@ pub const PLAUSIBLE: &[(&str, f64, f64, &str)] = &[
     ("camber.fin.count", 1.0, 16.0, "a handful of fins"),
     ("crossflow.cd", 0.0, 2.0, "a flat plate broadside has C_D 2 (Hoerner 1965)"),
     ("foils.incidence", -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, "at most a right angle"),
+    ("foils.measured_at_speed", 0.01, 30.0, "as reference.speed"),
     ("foils.st_max", 1e-3, 2.0, "swimming animals flap at St 0.2-0.4 (Triantafyllou et al. 1993)"),
     ("foils.frequency_max", 1e-3, 100.0, "a flapping drive above 100 Hz is no foil"),
     ("foils.tip_acceleration_max", 1e-3, 1e4, "about 1000 g; flapping drives reach tens of g"),
@@ -116,6 +117,7 @@ impl VehicleParams {
                 out.push(("foils.incidence", b, "rad"));
             }
             for (name, p, unit) in [
+                ("foils.measured_at_speed", &f.measured_at_speed, "m/s"),
                 ("foils.st_max", &f.st_max, "-"),
                 ("foils.a_max", &f.a_max, "m"),
                 ("foils.frequency_max", &f.frequency_max, "Hz"),

@@ -64,7 +64,7 @@ class Analysis:
         try:
             import control
         except ImportError as e:
-            raise ImportError("to_statespace() needs python-control: pip install control") from e
+            raise ImportError('to_statespace() needs python-control: pip install "diveplane[control]" (or "./python[control]" from a clone)') from e
         if output == "z":
             c = np.eye(1, 4)
         elif output == "z_a":

@@ -9,10 +9,9 @@ import math
 def plot_run(result, layout: str | None = None, fig=None):
     """Draws ``result`` in the paper's layout (``fig3`` ... ``fig6``, ``combined``; default the
     scenario's) and returns the matplotlib Figure. Pass ``fig`` to draw into an existing one."""
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as e:
-        raise ImportError("RunResult.plot() needs matplotlib: pip install matplotlib") from e
+    from .scenario import _optional
+
+    plt = _optional("matplotlib.pyplot", "plot", "RunResult.plot()")
 
     panels = result.panels(layout)
     cols = 1 if len(panels) == 1 else 2
@@ -34,5 +33,5 @@ def plot_run(result, layout: str | None = None, fig=None):
             ax.legend(fontsize="small")
     for ax in axes[len(panels) :]:
         ax.set_visible(False)
-    fig.suptitle(result.scenario.name)
+    fig.suptitle(result.title)
     return fig

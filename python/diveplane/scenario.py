@@ -81,6 +81,12 @@ class Scenario:
         return self._native.name
 
     @property
+    def overrides(self) -> dict[str, str]:
+        """The values :meth:`with_` changed, by dotted key, each as its TOML text (sorted by
+        key, as ``diveplane run --set`` records them in ``summary.json``)."""
+        return dict(sorted(self._native.overrides))
+
+    @property
     def path(self) -> Path | None:
         """The scenario file, or ``None`` when built from a dict."""
         p = self._native.path
@@ -106,6 +112,16 @@ class Scenario:
 
     def __repr__(self) -> str:
         return repr(self._native)
+
+
+def _optional(module: str, extra: str, what: str):
+    """Imports an optional dependency, or says which extra of the package installs it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as e:
+        raise ImportError(f'{what} needs {module}: pip install "diveplane[{extra}]" (or "./python[{extra}]" from a clone)') from e
 
 
 def load_scenario(path: str | os.PathLike) -> Scenario:
@@ -140,6 +156,9 @@ class RunResult:
         table = np.frombuffer(data, dtype="<f8").reshape(len(names), n)
         self.columns: dict[str, np.ndarray] = {name: table[i] for i, name in enumerate(names)}
         self.summary: dict = json.loads(native.summary_json())
+        # As the CLI's summary.json: an `overrides` object only when values were changed.
+        if scenario.overrides:
+            self.summary["overrides"] = scenario.overrides
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:
@@ -155,9 +174,18 @@ class RunResult:
         """Sample times (s): the ``t_s`` column."""
         return self.columns["t_s"]
 
+    @property
+    def title(self) -> str:
+        """The figure's title: the scenario's name and, after :meth:`Scenario.with_`, the
+        changed values as the CLI's title lists them (``[set controller.k1 = 2]``)."""
+        title = self.scenario.name
+        if self.scenario.overrides:
+            title += " [set " + ", ".join(f"{k} = {v}" for k, v in self.scenario.overrides.items()) + "]"
+        return title
+
     def to_pandas(self):
         """The columns as a pandas DataFrame, in the CSV's order (needs pandas)."""
-        import pandas as pd
+        pd = _optional("pandas", "pandas", "RunResult.to_pandas()")
 
         return pd.DataFrame(self.columns)
 

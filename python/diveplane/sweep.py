@@ -113,7 +113,7 @@ def sweep(
     try:
         import pyarrow.parquet as pq
     except ImportError as e:
-        raise ImportError("sweep() needs pyarrow: pip install pyarrow") from e
+        raise ImportError('sweep() needs pyarrow: pip install "diveplane[arrow]" (or "./python[arrow]" from a clone)') from e
     k, n = _checked_shard(shard)
     threads = _checked_threads(threads)
     if resume and out is None:

@@ -47,7 +47,10 @@ def main(argv=None):
     parser.add_argument("--check", action="store_true", help="also run the sweep in one process and compare")
     args = parser.parse_args(argv)
 
-    from dask.distributed import Client, LocalCluster
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError as e:
+        raise SystemExit(f'{e}: this example needs dask: pip install "./python[dask]" (or "./python[all]")') from None
 
     shards = args.shards or 4 * args.workers
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:

@@ -218,6 +218,9 @@ struct NativeScenario {
     from_file: bool,
     doc: toml::Value,
     scenario: Scenario,
+    /// The overrides applied since the file or dict, as `(key, value as TOML text)`, the last
+    /// of each key kept: what `diveplane run --set` records in summary.json and the title.
+    overrides: Vec<(String, String)>,
 }
 
 impl NativeScenario {
@@ -225,7 +228,7 @@ impl NativeScenario {
         let file: ScenarioFile = from_document(&doc, &path).map_err(config_error)?;
         // Building runs the governor's probe simulation: no need to hold the GIL.
         let scenario = py.detach(|| Scenario::from_file(&path, file)).map_err(config_error)?;
-        Ok(Self { path, from_file, doc, scenario })
+        Ok(Self { path, from_file, doc, scenario, overrides: Vec::new() })
     }
 }
 
@@ -238,7 +241,7 @@ impl NativeScenario {
         let text = std::fs::read_to_string(&path)
             .map_err(|e| DiveplaneError::new_err(format!("{}: cannot read file: {e}", path.display())))?;
         let doc: toml::Value = parse_toml(&path, &text).map_err(config_error)?;
-        Ok(Self { path, from_file: true, doc, scenario })
+        Ok(Self { path, from_file: true, doc, scenario, overrides: Vec::new() })
     }
 
     /// Builds a scenario from a dict of the scenario file's schema; relative paths in it
@@ -254,9 +257,12 @@ impl NativeScenario {
     /// `diveplane run --set` applies them (a key the schema does not have is refused).
     fn with_overrides(&self, py: Python<'_>, overrides: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
         let mut doc = self.doc.clone();
+        let mut applied = self.overrides.clone();
         for (key, value) in &overrides {
             let v =
                 to_toml(value, key).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", self.path.display())))?;
+            applied.retain(|(k, _)| k != key);
+            applied.push((key.clone(), v.to_string()));
             set_toml_path(&mut doc, key, v, true)
                 .map_err(|e| config_error(ConfigError::invalid(&self.path, key, e)))?;
         }
@@ -265,7 +271,7 @@ impl NativeScenario {
             DiveplaneError::new_err(format!("{e} (after overriding {})", keys.join(", ")))
         })?;
         let scenario = py.detach(|| Scenario::from_file(&self.path, file)).map_err(config_error)?;
-        Ok(Self { path: self.path.clone(), from_file: self.from_file, doc, scenario })
+        Ok(Self { path: self.path.clone(), from_file: self.from_file, doc, scenario, overrides: applied })
     }
 
     /// The document as a dict (the file's keys as written, plus any overrides).
@@ -288,6 +294,12 @@ impl NativeScenario {
     #[getter]
     fn base_dir(&self) -> PathBuf {
         self.path.parent().map(Path::to_path_buf).unwrap_or_default()
+    }
+
+    /// The overrides applied by `with_overrides`, as `(key, value as TOML text)`.
+    #[getter]
+    fn overrides(&self) -> Vec<(String, String)> {
+        self.overrides.clone()
     }
 
     #[getter]
@@ -371,7 +383,8 @@ impl NativeRun {
         Ok((names, n, data))
     }
 
-    /// `summary.json` as written by `diveplane run` (no overrides key).
+    /// `summary.json` as written by `diveplane run` without `--set` (the Python side adds
+    /// `overrides`).
     fn summary_json(&self) -> PyResult<String> {
         serde_json::to_string(&self.result.summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }

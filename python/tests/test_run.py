@@ -2,6 +2,7 @@
 same timeseries.csv, bit for bit, and the numpy columns equal to the CSV's numbers."""
 
 import io
+import sys
 import threading
 import time
 
@@ -37,9 +38,10 @@ def test_run_equals_cli_run(repo, cli_run, name):
 def test_overrides_equal_cli_set(repo, cli_run):
     path = repo / "scenarios/paper/fig3_nominal.toml"
     summary, csv = cli_run(path, "controller.k1=2", "command.lambda_c=0.6")
-    assert summary.pop("overrides") == {"controller.k1": "2", "command.lambda_c": "0.6"}
+    assert summary["overrides"] == {"controller.k1": "2", "command.lambda_c": "0.6"}
     s = diveplane.load_scenario(path).with_({"controller.k1": 2, "command.lambda_c": 0.6})
     result = s.run()
+    # The overrides too, as the CLI's summary.json records them.
     assert result.summary == summary
     assert result.timeseries_csv() == csv
     # The keyword form is the same override.
@@ -146,3 +148,23 @@ def test_a_diverging_run_raises_simulation_error(repo):
     with pytest.raises(diveplane.SimulationError, match=r"diverged at t = .* theta_m"):
         s.run()
     assert issubclass(diveplane.SimulationError, diveplane.DiveplaneError)
+
+
+def test_a_run_after_with_is_titled_and_summarised_with_its_overrides(repo):
+    s = diveplane.load_scenario(repo / "scenarios/paper/fig3_nominal.toml")
+    plain = s.run()
+    assert "overrides" not in plain.summary and plain.title == "fig3_nominal"
+    r = s.with_(controller__k1=2).with_({"command.lambda_c": 0.6, "controller.k1": 3}).run()
+    # The last value of each key, sorted by key, as the CLI's title and summary.json give them.
+    assert r.summary["overrides"] == {"command.lambda_c": "0.6", "controller.k1": "3"}
+    assert r.title == "fig3_nominal [set command.lambda_c = 0.6, controller.k1 = 3]"
+
+
+def test_a_missing_extra_is_named(repo, monkeypatch):
+    r = diveplane.run(repo / "scenarios/paper/fig3_nominal.toml")
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    with pytest.raises(ImportError, match=r'diveplane\[plot\]'):
+        r.plot()
+    with pytest.raises(ImportError, match=r'diveplane\[pandas\]'):
+        r.to_pandas()

@@ -21,7 +21,7 @@ def test_bench_1000_equals_cli_runs_parquet(repo, cli_bench_1000, tmp_path):
     # Same library code, same writer: the file is the CLI's, byte for byte.
     assert (tmp_path / "py" / "runs.parquet").read_bytes() == (cli_bench_1000 / "runs.parquet").read_bytes()
     assert (tmp_path / "py" / "summary.json").read_text() == (cli_bench_1000 / "summary.json").read_text()
-    assert set(table.column("status").to_pylist()) <= {"ok", "diverged", "error"}
+    assert set(table.column("status").to_pylist()) <= {"ok", "diverged", "controller_failed", "error"}
     # One thread gives the same rows.
     assert diveplane.sweep(repo / "sweeps/bench_1000.toml", threads=1).equals(cli)
 
@@ -115,3 +115,21 @@ def test_sweep_releases_the_gil(repo):
     t.join()
     # The calling thread waits with the GIL released, so this thread counts meanwhile.
     assert during > 1000, during
+
+
+def test_parameter_columns_hold_what_the_run_used_and_seeds_are_integers(repo):
+    import pyarrow as pa
+
+    spec = {
+        "name": "cols",
+        "base": str(repo / "sweeps/base_fig3_waves.toml"),
+        "samples": 2,
+        "seed": 3,
+        "parameter": [{"name": "plant.z_delta", "distribution": "uniform", "mode": "relative", "low": -0.25, "high": 0.25}],
+        "grid": [{"name": "sea.seed", "mode": "absolute", "values": [1, 2]}],
+    }
+    table = diveplane.sweep(spec, threads=1)
+    assert pa.types.is_int64(table.schema.field("sea_seed").type)
+    assert table.column("sea_seed").to_pylist() == [1, 2, 1, 2]
+    # The factor on the nominal Z_delta, not the relative draw.
+    assert all(0.75 <= f <= 1.25 for f in table.column("plant_z_delta").to_pylist())

@@ -118,7 +118,7 @@ fn paper_runs_every_section_from_another_working_directory() {
         assert!(out_dir.join(name).join("summary.json").exists(), "{name}");
         assert!(report.contains(&format!("## {name}")), "{name}");
     }
-    assert!(report.contains("(paper 0.02630)") && report.contains("[withheld]"));
+    assert!(report.contains("(paper 0.02630)") && report.contains("not printed in the paper's text"));
     assert!(!report.contains("failed"));
     // The default sections are found from any working directory.
     assert!(report.contains("## The physically sized vehicle, limits active"));

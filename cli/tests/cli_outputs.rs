@@ -55,9 +55,13 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 20_000, "a drawn figure, not an empty canvas");
     let svg = std::fs::read_to_string(out_dir.join("figure.svg")).unwrap();
-    for panel in
-        ["(a) output z_a, depth z, reference y_r", "(b) heave velocity and pitch rate", "(c) camber", "(d) pitch angle"]
-    {
+    for panel in [
+        "(a) output z_a, depth z, reference y_r",
+        "(b) heave velocity w",
+        "(c) camber",
+        "(d) pitch angle",
+        "(e) pitch rate q",
+    ] {
         assert!(svg.contains(panel), "{panel}");
     }
     assert!(svg.contains("camber δ [mm]") && svg.contains("pitch θ [deg]"));

@@ -37,7 +37,8 @@ fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
     use diveplane::control::{AdaptiveSliding, CommandGenerator, DorsalOnlyController};
     let l = &scenario.closed_loop;
     // Values as the file gives them: shortest round-trip form.
-    let short = |v: f64| format!("{v}");
+    // Four significant digits: a computed gain (mu = 1/62) printed as 0.016129 said nothing more.
+    let short = output::panels::short_number;
     let mut facts = vec![match *l.command() {
         CommandGenerator::FourthOrder { lambda, target_depth, .. } => {
             format!("lambda_c = {}, z* = {} m", short(lambda), short(target_depth))
@@ -60,6 +61,9 @@ fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
         facts.push(format!("foils {} Hz, St* = {}", short(f.frequency_hz()), short(f.st_star())));
     }
     facts.push(format!("vehicle {}", scenario.nominal.name));
+    if let Some(plant) = plant_description(&scenario.file.plant.scale) {
+        facts.push(plant);
+    }
     if l.disturbance().is_some() {
         facts.push(diveplane::disturbance::Disturbance::describe(l.disturbance()));
     }
@@ -73,6 +77,38 @@ fn figure_title(scenario: &Scenario, overrides: &[(String, String)]) -> String {
         title += &format!(" [set {}]", set.join(", "));
     }
     title
+}
+
+/// The simulated plant's change from the nominal model, for the title: "plant +25 %" when
+/// every listed coefficient is scaled by one factor, else each factor; None when nominal.
+fn plant_description(scale: &BTreeMap<String, f64>) -> Option<String> {
+    let factors: Vec<f64> = scale.values().copied().filter(|&f| f != 1.0).collect();
+    let first = *factors.first()?;
+    if factors.iter().all(|&f| f == first) {
+        let pct = (first - 1.0) * 100.0;
+        return Some(format!("plant {}{} %", if pct > 0.0 { "+" } else { "" }, output::panels::short_number(pct)));
+    }
+    let each: Vec<String> = scale
+        .iter()
+        .filter(|(_, &f)| f != 1.0)
+        .map(|(k, f)| format!("{k} x{}", output::panels::short_number(*f)))
+        .collect();
+    Some(format!("plant {}", each.join(", ")))
+}
+
+/// The limits a run's figure draws, from the loop as run.
+fn figure_limits(scenario: &Scenario) -> output::panels::FigureLimits {
+    let l = &scenario.closed_loop;
+    output::panels::FigureLimits {
+        camber_m: l.camber_actuator().max(),
+        st_max: l.foils().map_or(f64::INFINITY, |f| f.st_max()),
+        // A = U St / f: St_max bounds the travel too, and is the tighter limit on the paper
+        // vehicle (0.18 m against A_max = 0.4 m), where the traces flatten.
+        a_max_m: l.foils().map_or(f64::INFINITY, |f| {
+            f.a_max().min(f.st_max() * scenario.nominal.reference.speed.value / f.frequency_hz())
+        }),
+        paper_camber_unit: scenario.nominal.name == "paper",
+    }
 }
 
 /// The title of `vehicle_computer.png`: the scenario, the control period, the sensors and
@@ -142,7 +178,12 @@ fn write_run(
         crate::outdir::write_atomic(&ticks_path, &text)?;
     }
     let title = figure_title(scenario, overrides);
-    let panels = output::panels::panels(scenario.file.figure.layout, &result.samples, &result.cycles);
+    let panels = output::panels::panels_with_limits(
+        scenario.file.figure.layout,
+        &result.samples,
+        &result.cycles,
+        &figure_limits(scenario),
+    );
     render::write_figure(dir, "figure", &title, &panels).map_err(anyhow::Error::msg)?;
     if !result.ticks.is_empty() {
         let (period, sensors, estimator) = match &result.summary.vehicle_computer {
@@ -178,7 +219,12 @@ pub(crate) fn run_into(
             crate::outdir::write_atomic(&partial, &csv)?;
             let stopped = failure.partial.last().map_or(0.0, |s| s.t);
             let title = format!("{} (stopped at t = {stopped:.2} s)", figure_title(scenario, overrides));
-            let panels = output::panels::panels(scenario.file.figure.layout, &failure.partial, &failure.cycles);
+            let panels = output::panels::panels_with_limits(
+                scenario.file.figure.layout,
+                &failure.partial,
+                &failure.cycles,
+                &figure_limits(scenario),
+            );
             let figure = if panels.is_empty() {
                 String::new()
             } else {

@@ -108,6 +108,17 @@ fn look(i: usize) -> Look {
     Look { color: PALETTE[i % PALETTE.len()], dash: DASHES[round % DASHES.len()], marker: round % 3 }
 }
 
+/// How series `i` of panel `p` is drawn: in a panel of two or three curves, which often
+/// lie on top of each other (z_a, z and y_r), each curve has its own dash pattern as well
+/// as its own colour.
+fn panel_look(p: &Panel, i: usize) -> Look {
+    let mut l = look(i);
+    if (2..=DASHES.len()).contains(&p.series.len()) {
+        l.dash = DASHES[i % DASHES.len()];
+    }
+    l
+}
+
 fn text(size: u32) -> TextStyle<'static> {
     ("sans-serif", f64::from(size)).into_font().color(&BLACK)
 }
@@ -139,6 +150,11 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         y0 = y0.min(l.y);
         y1 = y1.max(l.y);
     }
+    // A time axis whose first point is just after 0 (per-cycle values from the first cycle
+    // on) starts at 0, so it gets a 0 tick like its neighbours.
+    if x0 > 0.0 && x0 < 0.1 * (x1 - x0) && !panel.series.iter().any(|s| s.markers) {
+        x0 = 0.0;
+    }
     if x1 <= x0 {
         (x0, x1) = (x0 - 0.5, x0 + 0.5);
     } else if panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
@@ -147,15 +163,30 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         let pad = (x1 - x0) * if panel.series.iter().any(|s| s.markers) { 0.03 } else { 0.012 };
         (x0, x1) = (x0 - pad, x1 + pad);
     }
-    // A flat curve still gets a readable axis: pad by 0.1 % of its level at least.
-    let pad = ((y1 - y0) * 0.06).max(1e-3 * y0.abs().max(y1.abs())).max(1e-9);
+    // The panel's least span, centred on the data, and for a constant 20 % of its level:
+    // a St held at St* was autoscaled to its rounding noise, ticks 0.08995.
+    let least = panel.min_y_span.max(least_span(y0, y1));
+    let pad = ((y1 - y0) * 0.06).max(1e-9);
     let (mut y0, mut y1) = (y0 - pad, y1 + pad);
-    // The panel's least span, centred on the data.
-    if panel.min_y_span.is_finite() && y1 - y0 < panel.min_y_span {
-        let (mid, half) = (0.5 * (y0 + y1), 0.5 * panel.min_y_span);
+    if least.is_finite() && y1 - y0 < least {
+        let (mid, half) = (0.5 * (y0 + y1), 0.5 * least);
         (y0, y1) = (mid - half, mid + half);
     }
     ((x0, x1), (y0, y1))
+}
+
+/// The least span of a y axis over data in `y0..y1`. For data constant to 1 part in 10^4
+/// it is 20 % of their level (so a constant reads as one, its value in the middle of a
+/// readable scale), and 2 when they are all zero; otherwise 0 (the data set the axis).
+pub fn least_span(y0: f64, y1: f64) -> f64 {
+    let level = y0.abs().max(y1.abs());
+    if !(level.is_finite() && y1 - y0 <= 1e-4 * level) {
+        0.0
+    } else if level > 0.0 {
+        0.2 * level
+    } else {
+        2.0
+    }
 }
 
 /// Tick labels at one precision for a whole axis: as many decimals as the tick step
@@ -238,7 +269,7 @@ fn legend_entries(p: &Panel) -> Vec<LegendEntry<'_>> {
         .series
         .iter()
         .enumerate()
-        .map(|(i, s)| LegendEntry { label: &s.label, look: look(i), markers: s.markers })
+        .map(|(i, s)| LegendEntry { label: &s.label, look: panel_look(p, i), markers: s.markers })
         .collect();
     let mut seen: Vec<&str> = vec![];
     for l in &p.levels {
@@ -379,7 +410,7 @@ fn draw_panel<DB: DrawingBackend>(
         p.levels.iter().filter(|l| l.y.is_finite()).map(|l| vec![to_px((x0, l.y)), to_px((x1, l.y))]).collect();
     stroke(canvas, &levels, LEVEL_LOOK, plot, raster)?;
     for (i, s) in p.series.iter().enumerate() {
-        let look = look(i);
+        let look = panel_look(p, i);
         if s.markers {
             for &pt in s.points.iter().filter(|(x, y)| x.is_finite() && y.is_finite()) {
                 let (x, y) = to_px(pt);
@@ -402,6 +433,88 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(PanelBoxes { plot, legend })
 }
 
+/// The title as lines that fit `width` at `size`: whole if it fits, else broken after the
+/// commas of its list of facts (a word that does not fit stays whole on its own line).
+fn wrap_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: u32,
+    width: u32,
+) -> Result<Vec<String>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let fits = |s: &str| area.estimate_text_size(s.trim_end(), &text(size)).map(|(w, _)| w <= width);
+    // Whole facts first; a fact too long for a line on its own is broken at its spaces.
+    let mut pieces: Vec<&str> = vec![];
+    for fact in facts(title) {
+        if fits(fact)? {
+            pieces.push(fact);
+        } else {
+            pieces.extend(fact.split_inclusive(' '));
+        }
+    }
+    let mut lines: Vec<String> = vec![];
+    let mut line = String::new();
+    for piece in pieces {
+        let trial = format!("{line}{piece}");
+        if !line.is_empty() && !fits(&trial)? {
+            lines.push(line.trim_end().to_string());
+            line = piece.to_string();
+        } else {
+            line = trial;
+        }
+    }
+    if !line.trim().is_empty() {
+        lines.push(line.trim_end().to_string());
+    }
+    Ok(lines)
+}
+
+/// The title's facts: the pieces between its top-level ", " (a bracketed "[set a = 1, b = 2]"
+/// stays one piece), each with its separator.
+fn facts(title: &str) -> Vec<&str> {
+    let (mut out, mut depth, mut start) = (vec![], 0i32, 0);
+    let bytes = title.as_bytes();
+    for (i, &b) in bytes.iter().enumerate() {
+        match b {
+            b'[' | b'(' => depth += 1,
+            b']' | b')' => depth -= 1,
+            b' ' if depth <= 0 && i > 0 && bytes[i - 1] == b',' => {
+                out.push(&title[start..=i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if start < title.len() {
+        out.push(&title[start..]);
+    }
+    out
+}
+
+/// Space above the title, so it clears the image's top edge.
+const TITLE_TOP: u32 = 10;
+
+/// Draws the title, centred, wrapped onto lines that keep clear of the edges; returns the
+/// height it takes.
+fn draw_title<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<u32, DrawingAreaErrorKind<DB::ErrorType>> {
+    let width = WIDTH - 60;
+    let size = fitting_size(canvas, title, &TITLE_SIZES[..2], width)?;
+    let lines = if canvas.estimate_text_size(title, &text(size))?.0 <= width {
+        vec![title.to_string()]
+    } else {
+        wrap_title(canvas, title, TITLE_SIZES[1], width)?
+    };
+    let size = if lines.len() == 1 { size } else { TITLE_SIZES[1] };
+    let style = text(size).pos(Pos::new(HPos::Center, VPos::Top));
+    let line_h = size + 6;
+    for (i, l) in lines.iter().enumerate() {
+        canvas.draw_text(l, &style, ((WIDTH / 2) as i32, (TITLE_TOP + i as u32 * line_h) as i32))?;
+    }
+    Ok(TITLE_TOP + lines.len() as u32 * line_h + 4)
+}
+
 fn draw<DB: DrawingBackend>(
     canvas: DrawingArea<DB, Shift>,
     title: &str,
@@ -410,8 +523,8 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<Vec<PanelBoxes>, String> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     canvas.fill(&WHITE).map_err(e)?;
-    let title_size = fitting_size(&canvas, title, &TITLE_SIZES, WIDTH - 40).map_err(e)?;
-    let root = canvas.titled(title, text(title_size)).map_err(e)?;
+    let title_h = draw_title(&canvas, title).map_err(e)?;
+    let (_, root) = canvas.split_vertically(title_h);
     let rows = panels.len().div_ceil(2);
     let cols = if panels.len() == 1 { 1 } else { 2 };
     let mut boxes = Vec::with_capacity(panels.len());
@@ -497,10 +610,12 @@ mod tests {
         use diveplane::output::panels::LevelLine;
         let flat = Series { label: "zero".into(), points: vec![(0.0, 0.0), (1.0, 0.0)], markers: false };
         let mut p = Panel { series: vec![flat], ..Panel::default() };
-        // Without a least span a constant gets the tiny default pad.
-        let (_, (y0, y1)) = bounds(&p);
-        assert!(y1 - y0 < 1e-6, "{y0}..{y1}");
+        // Without a least span a constant zero gets +-1, not its rounding noise.
+        assert_eq!(bounds(&p).1, (-1.0, 1.0));
+        p.min_y_span = 0.5;
+        assert_eq!(bounds(&p).1, (-1.0, 1.0));
         p.min_y_span = 1.0;
+        p.series[0].points = vec![(0.0, 1e-12), (1.0, -1e-12)];
         assert_eq!(bounds(&p).1, (-0.5, 0.5));
         // Level lines widen the axis to include them (the least span is then met).
         p.levels = vec![LevelLine { label: "limit".into(), y: 40.0 }, LevelLine { label: "limit".into(), y: -40.0 }];

@@ -74,7 +74,18 @@ fn per_cycle(cycles: &[CycleLog], label: &str, f: impl Fn(&CycleLog) -> Option<f
 /// controller the per-cycle foil commands, estimates and prediction error as well.
 /// Panels with nothing to draw (e.g. estimates when the foils are held) are left out.
 pub fn panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec<Panel> {
-    let mut out = layout_panels(layout, s, cycles);
+    panels_with_limits(layout, s, cycles, &FigureLimits::default())
+}
+
+/// [`panels`], with the actuator limits drawn where they apply and the commanded camber
+/// beside the applied one under a camber limit.
+pub fn panels_with_limits(
+    layout: FigureLayout,
+    s: &[Sample],
+    cycles: &[CycleLog],
+    limits: &FigureLimits,
+) -> Vec<Panel> {
+    let mut out = layout_panels(layout, s, cycles, limits);
     out.retain(|p| p.series.iter().any(|s| !s.points.is_empty()));
     out
 }
@@ -161,26 +172,172 @@ pub fn vehicle_computer_panels(ticks: &[TickRecord], samples: &[Sample], camber_
     out
 }
 
-fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec<Panel> {
+/// The actuator limits a run's figure draws as dashed level lines, and whether the camber
+/// is in the paper vehicle's calibrated unit (its Z_delta is 179 times a real fin's, so its
+/// cambers read as metres on no real fin; `docs/vehicles.md`). Infinite means no limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureLimits {
+    /// |delta| <= camber_m (m).
+    pub camber_m: f64,
+    /// St <= st_max, for both foils.
+    pub st_max: f64,
+    /// A <= a_max_m (m), for both foils: the tightest of the travel limit and the travel
+    /// St_max allows at the flapping frequency (A = U St / f).
+    pub a_max_m: f64,
+    /// The camber is the paper vehicle's calibrated unit, not a real fin's.
+    pub paper_camber_unit: bool,
+}
+
+impl Default for FigureLimits {
+    fn default() -> Self {
+        Self { camber_m: f64::INFINITY, st_max: f64::INFINITY, a_max_m: f64::INFINITY, paper_camber_unit: false }
+    }
+}
+
+/// Lines at `+-limit` (or at `limit` and 0 when `one_sided`) under one legend entry;
+/// none for an infinite limit.
+fn limit_lines(label: &str, limit: f64, one_sided: bool) -> Vec<LevelLine> {
+    if !limit.is_finite() {
+        return vec![];
+    }
+    let low = if one_sided { 0.0 } else { -limit };
+    [limit, low].into_iter().map(|y| LevelLine { label: label.to_string(), y }).collect()
+}
+
+/// Short numbers for labels: four significant digits, no trailing zeros.
+pub fn short_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    if s == "0" || s == "-0" {
+        format!("{v:.3e}")
+    } else {
+        s
+    }
+}
+
+/// The camber panel: the applied camber, and where a limit applies the commanded one beside
+/// it with the limit lines. Without a limit command and applied camber are one curve.
+fn camber_panel(title: &str, s: &[Sample], limits: &FigureLimits) -> Panel {
+    let unit = if limits.paper_camber_unit { "camber δ [mm, paper vehicle's unit]" } else { "camber δ [mm]" };
+    let mut p = if limits.camber_m.is_finite() {
+        let mut p = panel(
+            title,
+            unit,
+            vec![series(s, "applied δ", |x| x.delta * 1e3), series(s, "commanded δ_c", |x| x.delta_cmd * 1e3)],
+        );
+        p.levels =
+            limit_lines(&format!("limit ±{} mm", short_number(limits.camber_m * 1e3)), limits.camber_m * 1e3, false);
+        p
+    } else {
+        panel(title, unit, vec![series(s, "δ (commanded = applied: no camber limit)", |x| x.delta * 1e3)])
+    };
+    p.min_y_span = 1.0;
+    p
+}
+
+/// Whether a curve swings back and forth too often to be read at full width: more than
+/// one reversal per 6 px of a 1200 px figure's half-width panel.
+fn dense(points: &[(f64, f64)]) -> bool {
+    let reversals = points.windows(3).filter(|w| (w[1].1 - w[0].1) * (w[2].1 - w[1].1) < 0.0).count();
+    reversals > 90
+}
+
+/// A zoom of `p` over its last `seconds`, so a dense oscillation shows its shape.
+fn zoom(p: &Panel, title: &str, seconds: f64) -> Panel {
+    let end = p.series.iter().flat_map(|s| s.points.last()).map(|pt| pt.0).fold(f64::NEG_INFINITY, f64::max);
+    let mut z = p.clone();
+    z.title = title.to_string();
+    for s in &mut z.series {
+        s.points.retain(|pt| pt.0 >= end - seconds);
+    }
+    z
+}
+
+/// The estimates' change since the first cycle: their values differ by orders of magnitude,
+/// so drawn as they are the changes vanish into flat lines.
+fn estimate_changes(cycles: &[CycleLog]) -> Vec<Series> {
+    let names = ["v0", "v1", "v2", "β0,1", "β0,2", "β1,1", "β1,2", "β2,1", "β2,2"];
+    let first = cycles.first().map(|c| c.estimate);
+    names.iter().enumerate().map(|(i, n)| per_cycle(cycles, n, |c| first.map(|f| c.estimate[i] - f[i]))).collect()
+}
+
+fn combined_panels(s: &[Sample], cycles: &[CycleLog], limits: &FigureLimits) -> Vec<Panel> {
+    let mut st = panel(
+        "(d) Strouhal numbers per cycle",
+        "St [-]",
+        vec![series(s, "St_1", |x| x.st[0]), series(s, "St_2", |x| x.st[1])],
+    );
+    st.levels = limit_lines(&format!("limits 0, St_max = {}", short_number(limits.st_max)), limits.st_max, true);
+    let mut tip = panel(
+        "(e) tip travel per cycle",
+        "A [m]",
+        vec![series(s, "A_1", |x| x.tip[0]), series(s, "A_2", |x| x.tip[1])],
+    );
+    tip.levels = limit_lines(&format!("limits 0, A_max = {} m", short_number(limits.a_max_m)), limits.a_max_m, true);
+    let mut estimates = panel(
+        "(f) predictor estimates ρ^ (Eq. 37): change since the first cycle",
+        "ρ^(k) - ρ^(0) [-]",
+        estimate_changes(cycles),
+    );
+    estimates.min_y_span = 1e-3;
+    let camber = camber_panel("(b) camber δ", s, limits);
+    let mut out = vec![
+        panel(
+            "(a) depth z and reference y_r",
+            "depth [m, down positive]",
+            vec![series(s, "z", |x| x.z), series(s, "y_r", |x| x.y_r)],
+        ),
+        camber.clone(),
+        panel(
+            "(c) pitch θ and set point θ*",
+            "pitch [deg]",
+            vec![series(s, "θ", |x| x.theta.to_degrees()), series(s, "θ*", |x| x.theta_star.to_degrees())],
+        ),
+        st,
+        tip,
+        estimates,
+        panel(
+            "(g) one-step prediction error",
+            "error [deg]",
+            vec![per_cycle(cycles, "θ~(k) - φᵀρ^", |c| c.prediction_error.map(f64::to_degrees))],
+        ),
+    ];
+    // Held foils leave (f) and (g) empty; the zoom takes the next letter after those kept.
+    out.retain(|p| p.series.iter().any(|s| !s.points.is_empty()));
+    if camber.series.first().is_some_and(|c| dense(&c.points)) {
+        let letter = char::from(b'a' + out.len() as u8);
+        out.push(zoom(&camber, &format!("({letter}) camber δ over the last 2 s (zoom of (b))"), 2.0));
+    }
+    out
+}
+
+fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog], limits: &FigureLimits) -> Vec<Panel> {
+    // Depth is positive down, as in the model; the curves rise to the target depth as the
+    // paper's step responses do, and the axis label says so.
     let depths = |title: &str| {
         panel(
             title,
-            "depth [m]",
-            vec![series(s, "z_a", |x| x.z_a), series(s, "z", |x| x.z), series(s, "y_r", |x| x.y_r)],
+            "depth [m, down positive]",
+            vec![
+                series(s, "z_a (output)", |x| x.z_a),
+                series(s, "z (depth)", |x| x.z),
+                series(s, "y_r (reference)", |x| x.y_r),
+            ],
         )
     };
-    let camber = |title: &str| panel(title, "camber δ [mm]", vec![series(s, "δ", |x| x.delta * 1e3)]);
+    let camber = |title: &str| camber_panel(title, s, limits);
     let pitch = |title: &str| panel(title, "pitch θ [deg]", vec![series(s, "θ", |x| x.theta.to_degrees())]);
     match layout {
         FigureLayout::Fig3 => vec![
             depths("(a) output z_a, depth z, reference y_r"),
-            panel(
-                "(b) heave velocity and pitch rate",
-                "w [m/s], q [rad/s]",
-                vec![series(s, "w", |x| x.w), series(s, "q", |x| x.q)],
-            ),
+            panel("(b) heave velocity w", "w [m/s, down positive]", vec![series(s, "w", |x| x.w)]),
             camber("(c) camber δ = u"),
             pitch("(d) pitch angle"),
+            panel("(e) pitch rate q", "q [deg/s]", vec![series(s, "q", |x| x.q.to_degrees())]),
         ],
         FigureLayout::Fig4 => vec![depths("(a) output z_a, depth z, reference"), camber("(b) camber δ = u")],
         FigureLayout::Fig5 => vec![
@@ -191,52 +348,24 @@ fn layout_panels(layout: FigureLayout, s: &[Sample], cycles: &[CycleLog]) -> Vec
                 vec![series(s, "e = ξ_1", |x| x.z_a - x.y_r), series(s, "z_e", |x| x.z - x.y_r)],
             ),
         ],
-        FigureLayout::Fig6 => vec![
-            panel("(a) depth error z_e = z - y_r", "z_e [m]", vec![series(s, "z_e", |x| x.z - x.y_r)]),
-            panel(
-                "(b) depth z and reference y_r",
-                "depth [m]",
-                vec![series(s, "z", |x| x.z), series(s, "y_r", |x| x.y_r)],
-            ),
-            camber("(c) camber δ = u"),
-            pitch("(d) pitch angle"),
-        ],
-        FigureLayout::Combined => {
-            let names = ["v0", "v1", "v2", "β0,1", "β0,2", "β1,1", "β1,2", "β2,1", "β2,2"];
-            vec![
+        FigureLayout::Fig6 => {
+            let c = camber("(c) camber δ = u");
+            let mut out = vec![
+                panel("(a) depth error z_e = z - y_r", "z_e [m]", vec![series(s, "z_e", |x| x.z - x.y_r)]),
                 panel(
-                    "(a) depth z and reference y_r",
-                    "depth [m]",
+                    "(b) depth z and reference y_r",
+                    "depth [m, down positive]",
                     vec![series(s, "z", |x| x.z), series(s, "y_r", |x| x.y_r)],
                 ),
-                camber("(b) camber δ"),
-                panel(
-                    "(c) pitch θ and set point θ*",
-                    "pitch [deg]",
-                    vec![series(s, "θ", |x| x.theta.to_degrees()), series(s, "θ*", |x| x.theta_star.to_degrees())],
-                ),
-                panel(
-                    "(d) Strouhal numbers per cycle",
-                    "St [-]",
-                    vec![series(s, "St_1", |x| x.st[0]), series(s, "St_2", |x| x.st[1])],
-                ),
-                panel(
-                    "(e) tip travel per cycle",
-                    "A [m]",
-                    vec![series(s, "A_1", |x| x.tip[0]), series(s, "A_2", |x| x.tip[1])],
-                ),
-                panel(
-                    "(f) predictor estimates ρ^ (Eq. 37)",
-                    "estimate [-]",
-                    names.iter().enumerate().map(|(i, n)| per_cycle(cycles, n, |c| Some(c.estimate[i]))).collect(),
-                ),
-                panel(
-                    "(g) one-step prediction error",
-                    "error [deg]",
-                    vec![per_cycle(cycles, "θ~(k) - φᵀρ^", |c| c.prediction_error.map(f64::to_degrees))],
-                ),
-            ]
+                c.clone(),
+                pitch("(d) pitch angle"),
+            ];
+            if c.series.first().is_some_and(|c| dense(&c.points)) {
+                out.push(zoom(&c, "(e) camber δ over the last 2 s (zoom of (c))", 2.0));
+            }
+            out
         }
+        FigureLayout::Combined => combined_panels(s, cycles, limits),
     }
 }
 

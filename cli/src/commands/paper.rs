@@ -177,10 +177,11 @@ fn paper_paths(out: Option<PathBuf>, scenarios: Option<PathBuf>) -> Result<Paper
     Ok(PaperPaths { root, scenarios, out })
 }
 
-/// `comparison.png`: the median of each law's depth RMS, pitch RMS and peak camber per
-/// condition, nominal plant, one series per law.
-fn draw_comparison(cells: &[comparison::Cell], out: &Path) -> Result<()> {
-    use diveplane::output::panels::{Panel, Series};
+/// `comparison.png`: per metric a grouped chart, the conditions on the x axis and in each
+/// group one marker per law at its median over seeds with a bar over their range, nominal
+/// plant. A log axis, as PID's tens of centimetres squashed every other law to zero.
+pub(crate) fn comparison_panels(cells: &[comparison::Cell]) -> Vec<diveplane::output::panels::Panel> {
+    use diveplane::output::panels::{Panel, RangeBar, Series};
     let mut conditions: Vec<&str> = Vec::new();
     let mut laws: Vec<&str> = Vec::new();
     for c in cells.iter().filter(|c| !c.tuned) {
@@ -191,35 +192,55 @@ fn draw_comparison(cells: &[comparison::Cell], out: &Path) -> Result<()> {
             laws.push(&c.law);
         }
     }
-    let metric = |title: &str, y: &str, f: &dyn Fn(&diveplane::scenario::Summary) -> f64| Panel {
-        title: format!("{title} (median over seeds, nominal plant; x: {})", conditions.join(", ")),
-        x_label: "condition".into(),
-        y_label: y.into(),
-        series: laws
+    // The laws of a group side by side, within 0.7 of a category slot.
+    let offset = |k: usize| (k as f64 - (laws.len() as f64 - 1.0) / 2.0) * 0.7 / laws.len().max(1) as f64;
+    let metric = |title: &str, y: &str, f: &dyn Fn(&diveplane::scenario::Summary) -> f64| {
+        let mut ranges = vec![];
+        let series = laws
             .iter()
-            .map(|law| Series {
+            .enumerate()
+            .map(|(k, law)| Series {
                 label: law.to_string(),
                 points: cells
                     .iter()
                     .filter(|c| c.law == *law && c.plant == "nominal" && !c.tuned)
                     .filter_map(|c| {
-                        let x = conditions.iter().position(|k| *k == c.condition)? as f64 + 1.0;
-                        comparison::spread(c, f).map(|(m, _, _)| (x, m))
+                        let x = conditions.iter().position(|n| *n == c.condition)? as f64 + 1.0 + offset(k);
+                        let (m, lo, hi) = comparison::spread(c, f)?;
+                        ranges.push(RangeBar { series: k, x, lo, hi });
+                        Some((x, m))
                     })
                     .collect(),
                 markers: true,
             })
-            .collect(),
-        ..Panel::default()
+            .collect();
+        Panel {
+            title: title.to_string(),
+            x_label: "condition (calm and the regular wave: one run; seas: seeds' range as a bar)".into(),
+            y_label: y.into(),
+            series,
+            ranges,
+            x_categories: conditions.iter().map(|c| c.to_string()).collect(),
+            log_y: true,
+            ..Panel::default()
+        }
     };
-    let panels = vec![
-        metric("(a) depth RMS after t/2", "depth RMS [cm]", &|s| s.depth_rms_after_m * 100.0),
-        metric("(b) pitch RMS after t/2", "pitch RMS [deg]", &|s| s.pitch_rms_after_deg),
-        metric("(c) peak camber", "peak camber [mm]", &|s| s.max_camber_m * 1e3),
-        metric("(d) camber effort", "int delta^2 dt [mm^2 s]", &|s| s.camber_effort_m2_s * 1e6),
-    ];
-    render::write_figure(out, "comparison", "The paper's laws beside the baselines, physical vehicle", &panels)
-        .map_err(anyhow::Error::msg)
+    vec![
+        metric("(a) depth RMS after t/2", "depth RMS [cm, log scale]", &|s| s.depth_rms_after_m * 100.0),
+        metric("(b) pitch RMS after t/2", "pitch RMS [deg, log scale]", &|s| s.pitch_rms_after_deg),
+        metric("(c) peak camber", "peak camber [mm, log scale]", &|s| s.max_camber_m * 1e3),
+        metric("(d) camber effort", "∫δ² dt [mm² s, log scale]", &|s| s.camber_effort_m2_s * 1e6),
+    ]
+}
+
+fn draw_comparison(cells: &[comparison::Cell], out: &Path) -> Result<()> {
+    render::write_figure(
+        out,
+        "comparison",
+        "The paper's laws beside the baselines, physical vehicle, nominal plant: median over seeds (marker) and range (bar)",
+        &comparison_panels(cells),
+    )
+    .map_err(anyhow::Error::msg)
 }
 
 /// Runs the wave trade-off sweep into `out/wave_tradeoff` (replacing an earlier one), draws
@@ -378,4 +399,50 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
         bail!("{failures} scenario(s) failed; see {}", report_path.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small law comparison (every law, calm, the wave and one sea over two seeds,
+    /// nominal plant) drawn as `comparison.png`: categories on the axis, a range bar per
+    /// law and condition, a log axis. Set `DIVEPLANE_FIGURE_DIR` to keep the figure.
+    #[test]
+    fn comparison_figure_groups_laws_by_named_condition_with_ranges() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let laws: Vec<String> = ["eq13", "combined", "lqi", "cascaded_pid", "pid"]
+            .iter()
+            .map(|l| format!("{:?}", root.join(format!("scenarios/comparison/{l}.toml")).display().to_string()))
+            .collect();
+        let spec = format!(
+            "laws = [{}]\nseeds = [1, 2]\n[[condition]]\nname = \"calm\"\n[[condition]]\nname = \"wave\"\nsea = {{ spectrum = \"regular\", height_m = 0.1099, period_s = 2.2083, phase_deg = 0.0, heading_deg = 180.0, mean_depth_m = 1.0 }}\n[[condition]]\nname = \"sea_small\"\nsea = {{ hs_m = 0.2, tp_s = 3.0, gamma = 3.3 }}\n[[plant]]\nname = \"nominal\"\n",
+            laws.join(", ")
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let spec_path = dir.path().join("comparison.toml");
+        std::fs::write(&spec_path, spec).unwrap();
+        let cells = comparison::run(&spec_path, 2).unwrap();
+        let panels = comparison_panels(&cells);
+        assert_eq!(panels.len(), 4);
+        for p in &panels {
+            assert_eq!(p.x_categories, ["calm", "wave", "sea_small"], "{}", p.title);
+            assert!(p.log_y);
+            assert_eq!(p.series.len(), 5, "one series per law");
+            // Every law's marker sits inside its condition's slot, beside a bar.
+            for s in &p.series {
+                for &(x, _) in &s.points {
+                    assert!((x - x.round()).abs() < 0.5 && (1.0..=3.0).contains(&x.round()), "{x}");
+                }
+            }
+            assert_eq!(p.ranges.len(), p.series.iter().map(|s| s.points.len()).sum::<usize>());
+            // The sea's two seeds give a range; each bar holds its median.
+            for (r, &(_, m)) in p.ranges.iter().zip(p.series.iter().flat_map(|s| &s.points)) {
+                assert!(r.lo <= m && m <= r.hi, "{} {r:?} {m}", p.title);
+            }
+        }
+        let out = std::env::var_os("DIVEPLANE_FIGURE_DIR").map_or_else(|| dir.path().to_path_buf(), PathBuf::from);
+        draw_comparison(&cells, &out).unwrap();
+        assert!(out.join("comparison.png").exists());
+    }
 }

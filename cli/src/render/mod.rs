@@ -150,14 +150,22 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         y0 = y0.min(l.y);
         y1 = y1.max(l.y);
     }
+    // A categorical axis holds each category's group with half a slot either side.
+    if !panel.x_categories.is_empty() {
+        (x0, x1) = (0.5, panel.x_categories.len() as f64 + 0.5);
+    }
+    for r in panel.ranges.iter().filter(|r| r.lo.abs() <= PLOT_LIMIT && r.hi.abs() <= PLOT_LIMIT) {
+        y0 = y0.min(r.lo);
+        y1 = y1.max(r.hi);
+    }
     // A time axis whose first point is just after 0 (per-cycle values from the first cycle
     // on) starts at 0, so it gets a 0 tick like its neighbours.
-    if x0 > 0.0 && x0 < 0.1 * (x1 - x0) && !panel.series.iter().any(|s| s.markers) {
+    if x0 > 0.0 && x0 < 0.1 * (x1 - x0) && !panel.series.iter().any(|s| s.markers) && panel.x_categories.is_empty() {
         x0 = 0.0;
     }
     if x1 <= x0 {
         (x0, x1) = (x0 - 0.5, x0 + 0.5);
-    } else if panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
+    } else if panel.x_categories.is_empty() && panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
         // Markers on the edge of a scatter plot stay whole, and the first and last rise
         // of a histogram's outline stay clear of the axis.
         let pad = (x1 - x0) * if panel.series.iter().any(|s| s.markers) { 0.03 } else { 0.012 };
@@ -246,9 +254,11 @@ fn marker<DB: DrawingBackend>(
     canvas: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
     look: Look,
+    r: i32,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let style = look.color.mix(0.5).filled();
-    let r = MARKER_RADIUS;
+    // Small markers of a dense scatter are translucent so their density shows; large ones
+    // (few points) nearly opaque, so each is seen.
+    let style = look.color.mix(if r > MARKER_RADIUS { 0.85 } else { 0.5 }).filled();
     match look.marker {
         0 => canvas.draw(&Circle::new((x, y), r, style)),
         1 => canvas.draw(&Rectangle::new([(x - r, y - r), (x + r, y + r)], style)),
@@ -316,25 +326,57 @@ fn legend_rows<DB: DrawingBackend>(
     Ok(rows)
 }
 
-fn draw_panel<DB: DrawingBackend>(
+/// The panel as drawn: on a log axis its y values (points, levels, ranges, notes) are
+/// log10 of the data's, values <= 0 dropped.
+fn plotted(p: &Panel) -> std::borrow::Cow<'_, Panel> {
+    if !p.log_y {
+        return std::borrow::Cow::Borrowed(p);
+    }
+    let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NAN };
+    let mut q = p.clone();
+    for s in &mut q.series {
+        for pt in &mut s.points {
+            pt.1 = log(pt.1);
+        }
+    }
+    q.levels.iter_mut().for_each(|l| l.y = log(l.y));
+    q.ranges.iter_mut().for_each(|r| (r.lo, r.hi) = (log(r.lo), log(r.hi)));
+    q.notes.iter_mut().for_each(|n| n.at.1 = log(n.at.1));
+    q.min_y_span = 0.0;
+    std::borrow::Cow::Owned(q)
+}
+
+/// A tick label of a log axis at log10 value `t`: the value itself, to 2 significant digits.
+pub fn log_tick(t: f64) -> String {
+    let v = 10f64.powf(t);
+    if !v.is_finite() {
+        return String::new();
+    }
+    let digits = (1 - v.log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// The y tick labels of panel `p` over `y0..y1`.
+fn y_tick_label(p: &Panel, fmt: &TickFormat, t: f64) -> String {
+    if p.log_y {
+        log_tick(t)
+    } else {
+        fmt.format(t)
+    }
+}
+
+/// Draws the caption and the legend strip of a panel; returns the legend's box and the
+/// height both take from the top of the cell.
+fn draw_caption_legend<DB: DrawingBackend>(
     canvas: &DrawingArea<DB, Shift>,
     cell: &DrawingArea<DB, Shift>,
     p: &Panel,
+    (left, right): (u32, u32),
     raster: bool,
-) -> Result<PanelBoxes, DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<(PixelRect, u32), DrawingAreaErrorKind<DB::ErrorType>> {
     let (cw, _) = cell.dim_in_pixel();
     let (cx, cy) = cell.get_base_pixel();
-    let ((x0, x1), (y0, y1)) = bounds(p);
-    let (xfmt, yfmt) = (TickFormat::new(x0, x1, X_LABELS), TickFormat::new(y0, y1, Y_LABELS));
-    let mut y_label_w = 0;
-    for t in RangedCoordf64::from(y0..y1).key_points(BoldPoints(Y_LABELS)) {
-        y_label_w = y_label_w.max(cell.estimate_text_size(&yfmt.format(t), &text(LABEL_SIZE))?.0);
-    }
-    let y_area = y_label_w + LABEL_SIZE + 26;
-    // The caption and the legend are centred over the plotting area (cell-relative).
-    let (left, right) = (MARGIN_LEFT + y_area, cw.saturating_sub(MARGIN_RIGHT).max(MARGIN_LEFT + y_area + 1));
     let centre = ((left + right) / 2) as i32;
-
     let caption = fitting_size(cell, &p.title, &CAPTION_SIZES, cw.saturating_sub(16))?;
     let caption_w = cell.estimate_text_size(&p.title, &text(caption))?.0 as i32;
     // Centred over the plot if it fits there, else over the cell.
@@ -350,6 +392,7 @@ fn draw_panel<DB: DrawingBackend>(
     let legend_h = rows.len() as u32 * LEGEND_ROW;
     let legend = PixelRect { x0: cx, y0: cy + top as i32, x1: cx + cw as i32, y1: cy + (top + legend_h) as i32 };
     let label_style = text(LEGEND_SIZE).pos(Pos::new(HPos::Left, VPos::Center));
+    let radius = marker_radius(p);
     for (r, row) in rows.iter().enumerate() {
         let total = row.last().map_or(0, |&(_, x, w)| x + w as i32);
         let x0 = cx + centre - total / 2;
@@ -358,7 +401,7 @@ fn draw_panel<DB: DrawingBackend>(
             let (s, look) = (&entries[i], entries[i].look);
             let sx = x0 + x;
             if s.markers {
-                marker(canvas, (sx + SAMPLE_LEN as i32 / 2, yc), look)?;
+                marker(canvas, (sx + SAMPLE_LEN as i32 / 2, yc), look, radius.min(5))?;
             } else {
                 let (a, b) = (f64::from(sx) + 0.5, f64::from(sx + SAMPLE_LEN as i32) + 0.5);
                 let line = vec![(a, f64::from(yc) + 0.5), (b, f64::from(yc) + 0.5)];
@@ -367,8 +410,54 @@ fn draw_panel<DB: DrawingBackend>(
             canvas.draw_text(s.label, &label_style, (sx + (SAMPLE_LEN + SAMPLE_GAP) as i32, yc))?;
         }
     }
+    Ok((legend, top + legend_h))
+}
 
-    let (_, rest) = cell.split_vertically(top + legend_h + 4);
+/// A panel's markers: large where they are few (medians, one point per gain), so they are
+/// seen and do not hide under each other's translucency; small in a dense scatter.
+fn marker_radius(p: &Panel) -> i32 {
+    let n: usize = p.series.iter().filter(|s| s.markers).map(|s| s.points.len()).sum();
+    if n <= 80 {
+        5
+    } else {
+        MARKER_RADIUS
+    }
+}
+
+/// The category names under a categorical x axis, centred on their positions.
+fn draw_categories<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    plot: PixelRect,
+    to_px: &dyn Fn((f64, f64)) -> (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let style = text(LABEL_SIZE).pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, name) in p.x_categories.iter().enumerate() {
+        let (x, _) = to_px(((i + 1) as f64, 0.0));
+        canvas.draw_text(name, &style, (x as i32, plot.y1 + 6))?;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    cell: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    raster: bool,
+) -> Result<PanelBoxes, DrawingAreaErrorKind<DB::ErrorType>> {
+    let p = &*plotted(p);
+    let (cw, _) = cell.dim_in_pixel();
+    let ((x0, x1), (y0, y1)) = bounds(p);
+    let (xfmt, yfmt) = (TickFormat::new(x0, x1, X_LABELS), TickFormat::new(y0, y1, Y_LABELS));
+    let mut y_label_w = 0;
+    for t in RangedCoordf64::from(y0..y1).key_points(BoldPoints(Y_LABELS)) {
+        y_label_w = y_label_w.max(cell.estimate_text_size(&y_tick_label(p, &yfmt, t), &text(LABEL_SIZE))?.0);
+    }
+    let y_area = y_label_w + LABEL_SIZE + 26;
+    let (left, right) = (MARGIN_LEFT + y_area, cw.saturating_sub(MARGIN_RIGHT).max(MARGIN_LEFT + y_area + 1));
+    let (legend, head) = draw_caption_legend(canvas, cell, p, (left, right), raster)?;
+
+    let (_, rest) = cell.split_vertically(head + 4);
     let mut chart = ChartBuilder::on(&rest)
         .margin_left(MARGIN_LEFT)
         .margin_right(MARGIN_RIGHT)
@@ -377,11 +466,12 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_area_size(2 * LABEL_SIZE + 18)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    let x_format = |v: &f64| xfmt.format(*v);
-    let y_format = |v: &f64| yfmt.format(*v);
-    chart
-        .configure_mesh()
-        .x_labels(X_LABELS)
+    let categorical = !p.x_categories.is_empty();
+    // A categorical axis gets its names drawn below, not plotters' numeric ticks.
+    let x_format = |v: &f64| if categorical { String::new() } else { xfmt.format(*v) };
+    let y_format = |v: &f64| y_tick_label(p, &yfmt, *v);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels(if categorical { 0 } else { X_LABELS })
         .y_labels(Y_LABELS)
         .x_label_formatter(&x_format)
         .y_label_formatter(&y_format)
@@ -391,24 +481,52 @@ fn draw_panel<DB: DrawingBackend>(
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
         .label_style(text(LABEL_SIZE))
-        .axis_desc_style(text(LABEL_SIZE))
-        .draw()?;
+        .axis_desc_style(text(LABEL_SIZE));
+    if categorical {
+        mesh.disable_x_mesh();
+    }
+    mesh.draw()?;
 
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     let plot = PixelRect { x0: xr.start, y0: yr.start, x1: xr.end, y1: yr.end };
     // Continuous pixel positions on the same scale as plotters' grid (which floors them).
     let (bx0, by0) = chart.backend_coord(&(x0, y0));
     let (bx1, by1) = chart.backend_coord(&(x1, y1));
-    let to_px = |(x, y): (f64, f64)| {
+    let to_px = move |(x, y): (f64, f64)| {
         (
             f64::from(bx0) + (x - x0) / (x1 - x0) * f64::from(bx1 - bx0) + 0.5,
             f64::from(by0) + (y - y0) / (y1 - y0) * f64::from(by1 - by0) + 0.5,
         )
     };
+    if categorical {
+        draw_categories(canvas, p, plot, &to_px)?;
+    }
+    draw_data(canvas, p, plot, (x0, x1), &to_px, raster)?;
+    Ok(PanelBoxes { plot, legend })
+}
+
+/// Level lines, range bars, curves and markers, then notes, clipped to `plot`.
+fn draw_data<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    plot: PixelRect,
+    (x0, x1): (f64, f64),
+    to_px: &dyn Fn((f64, f64)) -> (f64, f64),
+    raster: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     // Level lines first, under the curves, across the whole plot.
     let levels: Vec<Vec<(f64, f64)>> =
         p.levels.iter().filter(|l| l.y.is_finite()).map(|l| vec![to_px((x0, l.y)), to_px((x1, l.y))]).collect();
     stroke(canvas, &levels, LEVEL_LOOK, plot, raster)?;
+    // A range of one run (lo = hi) is no range: its marker alone shows it.
+    for r in p.ranges.iter().filter(|r| r.x.is_finite() && r.lo.is_finite() && r.hi.is_finite() && r.hi > r.lo) {
+        let look = Look { dash: &[], ..panel_look(p, r.series) };
+        let ((x, lo), (_, hi)) = (to_px((r.x, r.lo)), to_px((r.x, r.hi)));
+        let cap = 5.0;
+        let bar = vec![vec![(x, lo), (x, hi)], vec![(x - cap, lo), (x + cap, lo)], vec![(x - cap, hi), (x + cap, hi)]];
+        stroke(canvas, &bar, look, plot, raster)?;
+    }
+    let radius = marker_radius(p);
     for (i, s) in p.series.iter().enumerate() {
         let look = panel_look(p, i);
         if s.markers {
@@ -416,7 +534,7 @@ fn draw_panel<DB: DrawingBackend>(
                 let (x, y) = to_px(pt);
                 let c = ((x - 0.5).round() as i32, (y - 0.5).round() as i32);
                 if plot.contains(c.0, c.1) {
-                    marker(canvas, c, look)?;
+                    marker(canvas, c, look, radius)?;
                 }
             }
         } else {
@@ -430,7 +548,15 @@ fn draw_panel<DB: DrawingBackend>(
             stroke(canvas, &runs, look, plot, raster)?;
         }
     }
-    Ok(PanelBoxes { plot, legend })
+    let style = text(LABEL_SIZE).pos(Pos::new(HPos::Left, VPos::Bottom));
+    for n in p.notes.iter().filter(|n| n.at.0.is_finite() && n.at.1.is_finite()) {
+        let (x, y) = to_px(n.at);
+        let at = (x as i32 + 6, y as i32 - 4);
+        if plot.contains(at.0, at.1) {
+            canvas.draw_text(&n.text, &style, at)?;
+        }
+    }
+    Ok(())
 }
 
 /// The title as lines that fit `width` at `size`: whole if it fits, else broken after the

@@ -29,6 +29,29 @@ pub struct LevelLine {
     pub y: f64,
 }
 
+/// A vertical bar from `lo` to `hi` at `x`, drawn with caps in the colour of series
+/// `series` (a range over seeds around its median marker).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RangeBar {
+    /// Index of the series whose colour the bar takes.
+    pub series: usize,
+    /// Position (x).
+    pub x: f64,
+    /// Lower end (y).
+    pub lo: f64,
+    /// Upper end (y).
+    pub hi: f64,
+}
+
+/// A text label at a data point, drawn just right of and above it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Note {
+    /// Position (x, y) in data units.
+    pub at: (f64, f64),
+    /// The text.
+    pub text: String,
+}
+
 /// One panel of a figure.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Panel {
@@ -45,6 +68,15 @@ pub struct Panel {
     /// The least span of the y axis (in its unit), so that a constant curve is drawn on a
     /// readable scale rather than blown up to rounding noise; 0 for the renderer's default.
     pub min_y_span: f64,
+    /// A categorical x axis: when not empty, category `i` sits at x = i + 1 and its name is
+    /// the axis label there (no numeric x ticks).
+    pub x_categories: Vec<String>,
+    /// A logarithmic y axis (values <= 0 are not drawn).
+    pub log_y: bool,
+    /// Range bars, drawn under the curves.
+    pub ranges: Vec<RangeBar>,
+    /// Text labels at points.
+    pub notes: Vec<Note>,
 }
 
 fn series(samples: &[Sample], label: &str, f: impl Fn(&Sample) -> f64) -> Series {
@@ -57,8 +89,7 @@ fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
         x_label: "t [s]".to_string(),
         y_label: y_label.to_string(),
         series,
-        levels: vec![],
-        min_y_span: 0.0,
+        ..Panel::default()
     }
 }
 

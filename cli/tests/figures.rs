@@ -214,3 +214,113 @@ fn figure_png_keeps_curves_inside_and_whole() {
     render::write_figure(dir.path(), "again", "Known data", &panels()[..1]).unwrap();
     assert!(dir.path().join("again.png").exists() && dir.path().join("again.svg").exists());
 }
+
+/// A constant series (a St held at St*, 0.25) gets an axis of 20 % of its level, not its
+/// rounding noise (ticks such as 0.08995); a varying one keeps its own range.
+#[test]
+fn a_constant_panel_is_not_autoscaled_to_noise() {
+    assert!(render::least_span(0.09, 0.09) >= 0.018 - 1e-15);
+    assert!(render::least_span(0.25 - 1e-9, 0.25 + 1e-9) >= 0.05 - 1e-15);
+    assert_eq!(render::least_span(0.0, 0.0), 2.0);
+    assert_eq!(render::least_span(0.995, 1.01), 0.0, "a 15 mm oscillation at 1 m depth is drawn as it is");
+    // In the figure: the constant's ticks are at most 3 decimals.
+    let dir = tempfile::tempdir().unwrap();
+    let flat = panel("(a) held", vec![line("St", (0..50).map(|i| (i as f64, 0.09)).collect())]);
+    render::write_figure(dir.path(), "flat", "Constant", &[flat]).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("flat.svg")).unwrap();
+    for t in svg_texts(&svg) {
+        if let Some(d) = t.parse::<f64>().ok().and(t.split_once('.')) {
+            assert!(d.1.len() <= 3, "tick {t:?} of a constant");
+        }
+    }
+}
+
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("</text>").filter_map(|s| s.rsplit('>').next()).map(|t| t.trim().to_string()).collect()
+}
+
+/// Limit lines: the run panels carry them where a limit applies (and the commanded camber
+/// beside the applied one), and the renderer draws them in the level colour at their value.
+#[test]
+fn limit_lines_are_in_the_panels_and_in_the_png() {
+    use diveplane::output::panels::{panels_with_limits, FigureLimits};
+    use diveplane::scenario::FigureLayout;
+    use diveplane::sim::Sample;
+    let s: Vec<Sample> =
+        (0..400).map(|i| Sample { t: i as f64 * 0.1, delta: 0.03, delta_cmd: 0.07, ..Sample::default() }).collect();
+    let limits = FigureLimits { camber_m: 0.05, ..FigureLimits::default() };
+    let p = panels_with_limits(FigureLayout::Fig6, &s, &[], &limits);
+    let camber = p.iter().find(|p| p.title.starts_with("(c) camber")).unwrap();
+    let labels: Vec<&str> = camber.series.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(labels, ["applied δ", "commanded δ_c"]);
+    let levels: Vec<(&str, f64)> = camber.levels.iter().map(|l| (l.label.as_str(), l.y)).collect();
+    assert_eq!(levels, [("limit ±50 mm", 50.0), ("limit ±50 mm", -50.0)]);
+    // Without a limit: one curve, labelled as such, no lines.
+    let free = panels_with_limits(FigureLayout::Fig6, &s, &[], &FigureLimits::default());
+    assert!(free.iter().all(|p| p.levels.is_empty()));
+    assert!(free[2].series[0].label.contains("no camber limit"));
+
+    let dir = tempfile::tempdir().unwrap();
+    let boxes = render::write_figure_boxes(dir.path(), "limits", "Limits", &[camber.clone()]).unwrap();
+    let img = Image::read(&dir.path().join("limits.png"));
+    let b = boxes[0].plot;
+    let grey_rows: Vec<i32> = (b.y0..b.y1)
+        .filter(|&y| (b.x0..b.x1).filter(|&x| near(img.px(x as usize, y as usize), [90, 90, 90], 20)).count() > 100)
+        .collect();
+    // Two dashed lines, each a band of a few rows, one near the top and one near the bottom.
+    assert!(grey_rows.first().is_some_and(|&y| y < b.y0 + (b.y1 - b.y0) / 3), "{grey_rows:?}");
+    assert!(grey_rows.last().is_some_and(|&y| y > b.y1 - (b.y1 - b.y0) / 3), "{grey_rows:?}");
+}
+
+/// A categorical axis is labelled with its categories' names, and no numeric x tick.
+#[test]
+fn categorical_axes_are_labelled_by_name() {
+    use diveplane::output::panels::RangeBar;
+    let mut p = panel(
+        "(a) grouped",
+        vec![Series { label: "pid".into(), points: vec![(1.0, 60.0), (2.0, 54.0), (3.0, 0.0)], markers: true }],
+    );
+    p.x_categories = vec!["calm".into(), "wave".into(), "sea_small".into()];
+    p.log_y = true;
+    p.ranges = vec![RangeBar { series: 0, x: 2.0, lo: 50.0, hi: 67.0 }];
+    let dir = tempfile::tempdir().unwrap();
+    render::write_figure(dir.path(), "cat", "Categories", &[p]).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(dir.path().join("cat.svg")).unwrap());
+    for name in ["calm", "wave", "sea_small"] {
+        assert!(texts.iter().any(|t| t == name), "{name} missing: {texts:?}");
+    }
+    for tick in ["1.0", "1.5", "2.5", "3.5"] {
+        assert!(!texts.iter().any(|t| t == tick), "numeric x tick {tick}: {texts:?}");
+    }
+    // Log ticks read as values.
+    assert_eq!(render::log_tick(1.0), "10");
+    assert_eq!(render::log_tick(0.5), "3.2");
+    assert_eq!(render::log_tick(-1.0), "0.10");
+}
+
+/// Titles: numbers to 4 significant digits; a long title is wrapped at its facts, with no
+/// line running past the image's edges.
+#[test]
+fn titles_are_short_and_wrapped() {
+    use diveplane::output::panels::short_number;
+    assert_eq!(short_number(1.0 / 62.0), "0.01613");
+    assert_eq!(
+        (short_number(2.0), short_number(0.45), short_number(5.817)),
+        ("2".into(), "0.45".into(), "5.817".into())
+    );
+    let title =
+        (0..12).map(|i| format!("fact number {i} = {}", short_number(i as f64 * 1.1))).collect::<Vec<_>>().join(", ");
+    let dir = tempfile::tempdir().unwrap();
+    render::write_figure(dir.path(), "long", &title, &panels()[..1]).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(dir.path().join("long.svg")).unwrap());
+    let lines: Vec<&String> = texts.iter().filter(|t| t.starts_with("fact number")).collect();
+    assert!(lines.len() >= 2, "{lines:?}");
+    // Broken between facts only: each line is whole facts, the last one's comma kept.
+    for l in &lines {
+        assert!(
+            l.trim_end_matches(',').split(", ").all(|f| f.starts_with("fact number ") && f.contains(" = ")),
+            "{l:?}"
+        );
+    }
+    assert_eq!(lines.iter().map(|l| l.matches("fact number").count()).sum::<usize>(), 12);
+}

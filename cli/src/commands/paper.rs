@@ -287,42 +287,104 @@ fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> 
             }
         })
         .collect();
+    render::write_figure(
+        out,
+        "wave_tradeoff",
+        "Wave rejection against camber: Eq. (56) on the paper vehicle, Section C wave (cambers in its calibrated unit, unlimited)",
+        &tradeoff_panels(&points),
+    )
+    .map_err(anyhow::Error::msg)?;
+    Ok(points)
+}
+
+/// The k1 values of the runs that stopped, as "3, 4, 6" (each once).
+fn stopped_k1(points: &[report::TradeoffPoint]) -> Vec<f64> {
+    let mut k1: Vec<f64> = points.iter().filter(|p| p.status != "ok").map(|p| p.k1).collect();
+    k1.sort_by(f64::total_cmp);
+    k1.dedup();
+    k1
+}
+
+/// The notes that keep clear of each other: a note within 6 % of the axes' spans of one
+/// already kept is left out (the small k1 crowd together), so no label covers another.
+fn spaced_notes(notes: Vec<diveplane::output::panels::Note>) -> Vec<diveplane::output::panels::Note> {
+    let span = |f: fn(&(f64, f64)) -> f64| {
+        let v = notes.iter().map(|n| f(&n.at));
+        v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+    };
+    let (sx, sy) = (span(|p| p.0), span(|p| p.1));
+    let mut kept: Vec<diveplane::output::panels::Note> = vec![];
+    for n in notes {
+        let clear = kept.iter().all(|k| (k.at.0 - n.at.0).abs() > 0.06 * sx || (k.at.1 - n.at.1).abs() > 0.06 * sy);
+        if clear {
+            kept.push(n);
+        }
+    }
+    kept
+}
+
+/// `wave_tradeoff.png`'s panels: (a) peak camber against oscillation, one series per k2,
+/// each point labelled with its k1; (b) oscillation against k1, with the runs that stopped
+/// marked at the top of the axis (they have no oscillation to plot).
+pub(crate) fn tradeoff_panels(points: &[report::TradeoffPoint]) -> Vec<diveplane::output::panels::Panel> {
+    use diveplane::output::panels::{Note, Panel, Series};
     let mut k2s: Vec<f64> = points.iter().map(|p| p.k2).collect();
     k2s.sort_by(f64::total_cmp);
     k2s.dedup();
+    let ok = |p: &&report::TradeoffPoint| p.status == "ok";
     let series = |f: &dyn Fn(&report::TradeoffPoint) -> Option<(f64, f64)>, markers: bool| {
         k2s.iter()
-            .map(|&k2| diveplane::output::panels::Series {
+            .map(|&k2| Series {
                 label: format!("k2 = {k2}"),
-                points: points.iter().filter(|p| p.k2 == k2).filter_map(f).collect(),
+                points: points.iter().filter(ok).filter(|p| p.k2 == k2).filter_map(f).collect(),
                 markers,
             })
             .collect::<Vec<_>>()
     };
-    let panels = vec![
-        diveplane::output::panels::Panel {
-            title: "(a) Peak camber against steady depth oscillation (each point one k1)".into(),
+    let scatter = |p: &report::TradeoffPoint| Some((p.oscillation_m? * 1e3, p.camber_m? * 1e3));
+    // One label per k1 (the k2 series lie close together): at its k2 = first point.
+    let notes = spaced_notes(
+        points
+            .iter()
+            .filter(ok)
+            .filter(|p| Some(&p.k2) == k2s.first())
+            .filter_map(|p| scatter(p).map(|at| Note { at, text: format!("k1 = {}", p.k1) }))
+            .collect(),
+    );
+    let stopped = stopped_k1(points);
+    let stopped_text = if stopped.is_empty() {
+        String::new()
+    } else {
+        let k: Vec<String> = stopped.iter().map(|k| k.to_string()).collect();
+        format!("; stopped: k1 = {}", k.join(", "))
+    };
+    let mut by_k1 = series(&|p| Some((p.k1, p.oscillation_m? * 1e3)), false);
+    let top = by_k1.iter().flat_map(|s| &s.points).map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    if !stopped.is_empty() {
+        let y = if top.is_finite() { top * 1.1 } else { 1.0 };
+        by_k1.push(Series {
+            label: "stopped (no oscillation: marked at the top)".into(),
+            points: stopped.iter().map(|&k1| (k1, y)).collect(),
+            markers: true,
+        });
+    }
+    vec![
+        Panel {
+            title: format!("(a) Peak camber against steady depth oscillation, points labelled by k1{stopped_text}"),
             x_label: "steady depth oscillation, last 10 s [mm p-p]".into(),
-            y_label: "peak camber [mm]".into(),
-            series: series(&|p| Some((p.oscillation_m? * 1e3, p.camber_m? * 1e3)), true),
+            y_label: "peak camber [mm, paper vehicle's unit]".into(),
+            series: series(&scatter, true),
+            notes,
             ..Default::default()
         },
-        diveplane::output::panels::Panel {
+        Panel {
             title: "(b) Steady depth oscillation against k1".into(),
             x_label: "k1 [1/s]".into(),
             y_label: "oscillation [mm p-p]".into(),
-            series: series(&|p| Some((p.k1, p.oscillation_m? * 1e3)), false),
+            series: by_k1,
             ..Default::default()
         },
-    ];
-    render::write_figure(
-        out,
-        "wave_tradeoff",
-        "Wave rejection against camber: Eq. (56) on the paper vehicle, Section C wave",
-        &panels,
-    )
-    .map_err(anyhow::Error::msg)?;
-    Ok(points)
+    ]
 }
 
 fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) -> Result<()> {
@@ -404,6 +466,49 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Runs that stopped have no metrics: they are counted in the title and marked at the
+    /// top of (b), one marker per k1.
+    #[test]
+    fn tradeoff_marks_stopped_runs() {
+        let point = |k1: f64, k2: f64, status: &str| report::TradeoffPoint {
+            k1,
+            k2,
+            camber_m: (status == "ok").then_some(k1),
+            oscillation_m: (status == "ok").then_some(0.01 / k1),
+            output_error_m: None,
+            limit_fraction: None,
+            status: status.to_string(),
+        };
+        let points =
+            [point(1.0, 0.0, "ok"), point(2.0, 0.0, "ok"), point(3.0, 0.0, "diverged"), point(3.0, 0.01, "diverged")];
+        let p = tradeoff_panels(&points);
+        assert!(p[0].title.contains("stopped: k1 = 3"), "{}", p[0].title);
+        let stopped = p[1].series.iter().find(|s| s.label.starts_with("stopped")).unwrap();
+        assert_eq!(stopped.points, [(3.0, 10.0 * 1.1)]);
+        assert!(stopped.markers);
+        assert_eq!(p[0].notes.iter().map(|n| n.text.as_str()).collect::<Vec<_>>(), ["k1 = 1", "k1 = 2"]);
+    }
+
+    /// The trade-off sweep as `paper` runs it: every finished run a labelled point, the runs
+    /// that stopped marked. Set `DIVEPLANE_FIGURE_DIR` to keep the figure.
+    #[test]
+    fn tradeoff_figure_labels_k1_and_marks_stopped_runs() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let dir = tempfile::tempdir().unwrap();
+        let out = std::env::var_os("DIVEPLANE_FIGURE_DIR").map_or_else(|| dir.path().to_path_buf(), PathBuf::from);
+        let points = run_tradeoff(&root.join("sweeps/wave_tradeoff.toml"), &out).unwrap();
+        assert!(out.join("wave_tradeoff.png").exists());
+        let panels = tradeoff_panels(&points);
+        let finished = points.iter().filter(|p| p.status == "ok" && p.oscillation_m.is_some()).count();
+        let drawn: usize = panels[0].series.iter().map(|s| s.points.len()).sum();
+        assert_eq!(drawn, finished);
+        assert!(panels[0].notes.iter().all(|n| n.text.starts_with("k1 = ")) && !panels[0].notes.is_empty());
+        let stopped = stopped_k1(&points);
+        let marked = panels[1].series.iter().find(|s| s.label.starts_with("stopped"));
+        assert_eq!(marked.map_or(0, |s| s.points.len()), stopped.len());
+        assert!(stopped.is_empty() || panels[0].title.contains("stopped: k1 = "));
+    }
 
     /// A small law comparison (every law, calm, the wave and one sea over two seeds,
     /// nominal plant) drawn as `comparison.png`: categories on the axis, a range bar per

@@ -13,6 +13,36 @@ pub const MAIN_METRICS: [&str; 4] = ["max_depth_error_m", "max_camber_m", "max_p
 /// Bins of the failure-rate table.
 pub const BINS: usize = 10;
 
+/// Whether a parameter is a random seed (`sea.seed`, `sea_seed`, `seed`): a label of a draw,
+/// whose order means nothing.
+pub fn is_seed(parameter: &str) -> bool {
+    parameter.rsplit(['.', '_']).next() == Some("seed")
+}
+
+/// A metric's name as an axis label: the unit suffix of its key in brackets
+/// (`settling_time_s` is "settling time [s]").
+pub fn with_unit(key: &str) -> String {
+    for (suffix, unit) in
+        [("_m_s", "m/s"), ("_m2_s", "m² s"), ("_deg", "deg"), ("_rad", "rad"), ("_m", "m"), ("_s", "s")]
+    {
+        if let Some(stem) = key.strip_suffix(suffix) {
+            return format!("{} [{unit}]", stem.replace('_', " "));
+        }
+    }
+    key.replace('_', " ")
+}
+
+/// A histogram's title: the metric, the runs drawn, and those without a value (a run that
+/// never settled has no settling time) so that none is dropped silently.
+pub fn histogram_title(key: &str, drawn: usize, missing: usize) -> String {
+    let mut t = format!("{key} ({drawn} runs");
+    if missing > 0 {
+        let why = if key == "settling_time_s" { "did not settle or stopped" } else { "stopped or undefined" };
+        t += &format!("; {missing} not drawn: {why}");
+    }
+    t + ")"
+}
+
 /// min, p05, p50, p95, max of one metric over the runs where it is defined.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Quantiles {
@@ -297,14 +327,16 @@ impl SweepSummary {
             }
             outline.push((lo + nb as f64 * w, 0.0));
             hist.push(Panel {
-                title: format!("{key} ({} runs)", v.len()),
-                x_label: key.to_string(),
-                y_label: "runs".into(),
-                series: vec![Series { label: "count".into(), points: outline, markers: false }],
+                title: histogram_title(key, v.len(), metric.len() - v.len()),
+                x_label: with_unit(key),
+                y_label: "runs per bin".into(),
+                series: vec![Series { label: format!("runs per bin ({nb} bins)"), points: outline, markers: false }],
                 ..Panel::default()
             });
             let stride = metric.len().div_ceil(MAX_SCATTER_POINTS).max(1) as u64;
-            for inf in self.influence.get(key).into_iter().flatten().take(2) {
+            // A seed is a label, not a quantity: its rank correlation with a metric means
+            // nothing, so it is never drawn as an influence.
+            for inf in self.influence.get(key).into_iter().flatten().filter(|i| !is_seed(&i.parameter)).take(2) {
                 let p = layout.params.iter().position(|n| *n == inf.parameter).unwrap_or(0);
                 let values = table.param(p)?;
                 let pts: Vec<(f64, f64)> = metric
@@ -318,8 +350,8 @@ impl SweepSummary {
                 scatter.push(Panel {
                     title: format!("{key} vs {} (Spearman {:+.2}{shown})", inf.parameter, inf.spearman),
                     x_label: inf.parameter.clone(),
-                    y_label: key.to_string(),
-                    series: vec![Series { label: "run".into(), points: pts, markers: true }],
+                    y_label: with_unit(key),
+                    series: vec![Series { label: "one run per marker".into(), points: pts, markers: true }],
                     ..Panel::default()
                 });
             }
@@ -333,5 +365,28 @@ impl SweepSummary {
             ));
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod figure_label_tests {
+    use super::*;
+
+    #[test]
+    fn seeds_are_labels_metrics_get_units_and_missing_runs_are_counted() {
+        for seed in ["sea.seed", "sea_seed", "seed"] {
+            assert!(is_seed(seed), "{seed}");
+        }
+        for quantity in ["controller.k1", "plant_z_delta", "seeding_rate"] {
+            assert!(!is_seed(quantity), "{quantity}");
+        }
+        assert_eq!(with_unit("settling_time_s"), "settling time [s]");
+        assert_eq!(with_unit("max_depth_error_m"), "max depth error [m]");
+        assert_eq!(with_unit("max_pitch_deg"), "max pitch [deg]");
+        assert_eq!(histogram_title("max_camber_m", 12, 0), "max_camber_m (12 runs)");
+        assert_eq!(
+            histogram_title("settling_time_s", 9, 3),
+            "settling_time_s (9 runs; 3 not drawn: did not settle or stopped)"
+        );
     }
 }

@@ -261,7 +261,7 @@ fn limit_lines_are_in_the_panels_and_in_the_png() {
     assert!(free[2].series[0].label.contains("no camber limit"));
 
     let dir = tempfile::tempdir().unwrap();
-    let boxes = render::write_figure_boxes(dir.path(), "limits", "Limits", &[camber.clone()]).unwrap();
+    let boxes = render::write_figure_boxes(dir.path(), "limits", "Limits", std::slice::from_ref(camber)).unwrap();
     let img = Image::read(&dir.path().join("limits.png"));
     let b = boxes[0].plot;
     let grey_rows: Vec<i32> = (b.y0..b.y1)

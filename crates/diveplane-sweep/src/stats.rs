@@ -32,6 +32,16 @@ pub fn with_unit(key: &str) -> String {
     key.replace('_', " ")
 }
 
+/// The influence figure's title, naming the seeds left out of the ranking.
+pub fn influence_title(name: &str, params: &[String]) -> String {
+    let seeds: Vec<&str> = params.iter().map(String::as_str).filter(|p| is_seed(p)).collect();
+    let mut t = format!("{name}: metrics against their most influential parameters");
+    if !seeds.is_empty() {
+        t += &format!(" ({} not ranked: a seed labels a draw, it is no quantity)", seeds.join(", "));
+    }
+    t
+}
+
 /// A histogram's title: the metric, the runs drawn, and those without a value (a run that
 /// never settled has no settling time) so that none is dropped silently.
 pub fn histogram_title(key: &str, drawn: usize, missing: usize) -> String {
@@ -358,11 +368,7 @@ impl SweepSummary {
         }
         let mut out = vec![("histograms", format!("{}: metric distributions", self.name), hist)];
         if !scatter.is_empty() {
-            out.push((
-                "influence",
-                format!("{}: metrics against their most influential parameters", self.name),
-                scatter,
-            ));
+            out.push(("influence", influence_title(&self.name, &layout.params), scatter));
         }
         Ok(out)
     }
@@ -384,6 +390,8 @@ mod figure_label_tests {
         assert_eq!(with_unit("max_depth_error_m"), "max depth error [m]");
         assert_eq!(with_unit("max_pitch_deg"), "max pitch [deg]");
         assert_eq!(histogram_title("max_camber_m", 12, 0), "max_camber_m (12 runs)");
+        let t = influence_title("s", &["plant.z_w".to_string(), "sea.seed".to_string()]);
+        assert!(t.ends_with("(sea.seed not ranked: a seed labels a draw, it is no quantity)"), "{t}");
         assert_eq!(
             histogram_title("settling_time_s", 9, 3),
             "settling_time_s (9 runs; 3 not drawn: did not settle or stopped)"

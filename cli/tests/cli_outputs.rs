@@ -64,7 +64,9 @@ fn run_writes_timeseries_summary_and_fig3_panels() {
     ] {
         assert!(svg.contains(panel), "{panel}");
     }
-    assert!(svg.contains("camber δ [mm]") && svg.contains("pitch θ [deg]"));
+    // The paper vehicle's camber is in its calibrated unit, and the label says so (the SVG
+    // escapes its apostrophe).
+    assert!(svg.contains("camber δ [mm, paper vehicle") && svg.contains("pitch θ [deg]"));
 }
 
 #[test]

@@ -235,19 +235,26 @@ fn limit_lines(label: &str, limit: f64, one_sided: bool) -> Vec<LevelLine> {
     [limit, low].into_iter().map(|y| LevelLine { label: label.to_string(), y }).collect()
 }
 
-/// Short numbers for labels: four significant digits, no trailing zeros.
+/// Short numbers for labels: four significant digits, no trailing zeros; far from 1
+/// (below 1e-3, from 1e6) in scientific form, "1.5e-5".
 pub fn short_number(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    let s = format!("{v:.digits$}");
-    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
-    if s == "0" || s == "-0" {
-        format!("{v:.3e}")
-    } else {
-        s
+    let trim = |s: &str| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    if v.abs() < 1e-3 || v.abs() >= 1e6 {
+        let s = format!("{v:.3e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        return format!("{}e{exponent}", trim(mantissa));
     }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    trim(&format!("{v:.digits$}"))
 }
 
 /// The camber panel: the applied camber, and where a limit applies the commanded one beside
@@ -502,5 +509,48 @@ mod tests {
 
         // No ticks and no samples: no panel.
         assert!(vehicle_computer_panels(&[], &[], 0.04).is_empty());
+    }
+
+    /// The combined layout: St and A with their limit lines, the estimates as changes from
+    /// the first cycle (0 there), and a zoom of a camber trace too dense to read.
+    #[test]
+    fn combined_panels_draw_limits_estimate_changes_and_a_zoom() {
+        let s: Vec<Sample> = (0..4000)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                Sample { t, delta: (60.0 * t).sin(), st: [0.25; 2], tip: [0.09; 2], ..Sample::default() }
+            })
+            .collect();
+        let cycles: Vec<CycleLog> = (0..400)
+            .map(|k| CycleLog {
+                k,
+                t: k as f64 * 0.1,
+                theta_err: 0.0,
+                st: [0.25; 2],
+                tip: [0.09; 2],
+                clipped: false,
+                prediction_error: (k > 0).then_some(0.001),
+                estimate: std::array::from_fn(|i| 10.0 * i as f64 + k as f64 * 1e-3),
+            })
+            .collect();
+        let limits = FigureLimits { st_max: 0.5, a_max_m: 0.18, ..FigureLimits::default() };
+        let p = panels_with_limits(FigureLayout::Combined, &s, &cycles, &limits);
+        let titles: Vec<&str> = p.iter().map(|p| p.title.as_str()).collect();
+        assert_eq!(p.len(), 8, "{titles:?}");
+        let levels = |p: &Panel| p.levels.iter().map(|l| l.y).collect::<Vec<_>>();
+        assert_eq!(levels(&p[3]), [0.5, 0.0]);
+        assert_eq!(levels(&p[4]), [0.18, 0.0]);
+        assert!(p[3].levels[0].label.contains("St_max = 0.5"));
+        assert!(p[5].series.iter().all(|s| s.points[0].1 == 0.0), "changes start at 0");
+        assert!((p[5].series[2].points[399].1 - 0.399).abs() < 1e-9);
+        assert!(p[7].title.starts_with("(h) camber δ over the last 2 s"));
+        assert!(p[7].series[0].points.iter().all(|pt| pt.0 >= 37.99 - 1e-9));
+        assert_eq!(short_number(1.0 / 62.0), "0.01613");
+        assert_eq!(short_number(-25.0), "-25");
+        assert_eq!(
+            (short_number(1e-9), short_number(1.5e-5), short_number(2.5e7)),
+            ("1e-9".into(), "1.5e-5".into(), "2.5e7".into())
+        );
+        assert_eq!(short_number(f64::NAN), "NaN");
     }
 }

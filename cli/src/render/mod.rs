@@ -108,6 +108,17 @@ fn look(i: usize) -> Look {
     Look { color: PALETTE[i % PALETTE.len()], dash: DASHES[round % DASHES.len()], marker: round % 3 }
 }
 
+/// How series `i` of panel `p` is drawn: in a panel of two or three curves, which often
+/// lie on top of each other (z_a, z and y_r), each curve has its own dash pattern as well
+/// as its own colour.
+fn panel_look(p: &Panel, i: usize) -> Look {
+    let mut l = look(i);
+    if (2..=DASHES.len()).contains(&p.series.len()) {
+        l.dash = DASHES[i % DASHES.len()];
+    }
+    l
+}
+
 fn text(size: u32) -> TextStyle<'static> {
     ("sans-serif", f64::from(size)).into_font().color(&BLACK)
 }
@@ -139,23 +150,51 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         y0 = y0.min(l.y);
         y1 = y1.max(l.y);
     }
+    // A categorical axis holds each category's group with half a slot either side.
+    if !panel.x_categories.is_empty() {
+        (x0, x1) = (0.5, panel.x_categories.len() as f64 + 0.5);
+    }
+    for r in panel.ranges.iter().filter(|r| r.lo.abs() <= PLOT_LIMIT && r.hi.abs() <= PLOT_LIMIT) {
+        y0 = y0.min(r.lo);
+        y1 = y1.max(r.hi);
+    }
+    // A time axis whose first point is just after 0 (per-cycle values from the first cycle
+    // on) starts at 0, so it gets a 0 tick like its neighbours.
+    if x0 > 0.0 && x0 < 0.1 * (x1 - x0) && !panel.series.iter().any(|s| s.markers) && panel.x_categories.is_empty() {
+        x0 = 0.0;
+    }
     if x1 <= x0 {
         (x0, x1) = (x0 - 0.5, x0 + 0.5);
-    } else if panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
+    } else if panel.x_categories.is_empty() && panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
         // Markers on the edge of a scatter plot stay whole, and the first and last rise
         // of a histogram's outline stay clear of the axis.
         let pad = (x1 - x0) * if panel.series.iter().any(|s| s.markers) { 0.03 } else { 0.012 };
         (x0, x1) = (x0 - pad, x1 + pad);
     }
-    // A flat curve still gets a readable axis: pad by 0.1 % of its level at least.
-    let pad = ((y1 - y0) * 0.06).max(1e-3 * y0.abs().max(y1.abs())).max(1e-9);
+    // The panel's least span, centred on the data, and for a constant 20 % of its level:
+    // a St held at St* was autoscaled to its rounding noise, ticks 0.08995.
+    let least = panel.min_y_span.max(least_span(y0, y1));
+    let pad = ((y1 - y0) * 0.06).max(1e-9);
     let (mut y0, mut y1) = (y0 - pad, y1 + pad);
-    // The panel's least span, centred on the data.
-    if panel.min_y_span.is_finite() && y1 - y0 < panel.min_y_span {
-        let (mid, half) = (0.5 * (y0 + y1), 0.5 * panel.min_y_span);
+    if least.is_finite() && y1 - y0 < least {
+        let (mid, half) = (0.5 * (y0 + y1), 0.5 * least);
         (y0, y1) = (mid - half, mid + half);
     }
     ((x0, x1), (y0, y1))
+}
+
+/// The least span of a y axis over data in `y0..y1`. For data constant to 1 part in 10^4
+/// it is 20 % of their level (so a constant reads as one, its value in the middle of a
+/// readable scale), and 2 when they are all zero; otherwise 0 (the data set the axis).
+pub fn least_span(y0: f64, y1: f64) -> f64 {
+    let level = y0.abs().max(y1.abs());
+    if !(level.is_finite() && y1 - y0 <= 1e-4 * level) {
+        0.0
+    } else if level > 0.0 {
+        0.2 * level
+    } else {
+        2.0
+    }
 }
 
 /// Tick labels at one precision for a whole axis: as many decimals as the tick step
@@ -215,9 +254,11 @@ fn marker<DB: DrawingBackend>(
     canvas: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
     look: Look,
+    r: i32,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let style = look.color.mix(0.5).filled();
-    let r = MARKER_RADIUS;
+    // Small markers of a dense scatter are translucent so their density shows; large ones
+    // (few points) nearly opaque, so each is seen.
+    let style = look.color.mix(if r > MARKER_RADIUS { 0.85 } else { 0.5 }).filled();
     match look.marker {
         0 => canvas.draw(&Circle::new((x, y), r, style)),
         1 => canvas.draw(&Rectangle::new([(x - r, y - r), (x + r, y + r)], style)),
@@ -238,7 +279,7 @@ fn legend_entries(p: &Panel) -> Vec<LegendEntry<'_>> {
         .series
         .iter()
         .enumerate()
-        .map(|(i, s)| LegendEntry { label: &s.label, look: look(i), markers: s.markers })
+        .map(|(i, s)| LegendEntry { label: &s.label, look: panel_look(p, i), markers: s.markers })
         .collect();
     let mut seen: Vec<&str> = vec![];
     for l in &p.levels {
@@ -285,25 +326,57 @@ fn legend_rows<DB: DrawingBackend>(
     Ok(rows)
 }
 
-fn draw_panel<DB: DrawingBackend>(
+/// The panel as drawn: on a log axis its y values (points, levels, ranges, notes) are
+/// log10 of the data's, values <= 0 dropped.
+fn plotted(p: &Panel) -> std::borrow::Cow<'_, Panel> {
+    if !p.log_y {
+        return std::borrow::Cow::Borrowed(p);
+    }
+    let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NAN };
+    let mut q = p.clone();
+    for s in &mut q.series {
+        for pt in &mut s.points {
+            pt.1 = log(pt.1);
+        }
+    }
+    q.levels.iter_mut().for_each(|l| l.y = log(l.y));
+    q.ranges.iter_mut().for_each(|r| (r.lo, r.hi) = (log(r.lo), log(r.hi)));
+    q.notes.iter_mut().for_each(|n| n.at.1 = log(n.at.1));
+    q.min_y_span = 0.0;
+    std::borrow::Cow::Owned(q)
+}
+
+/// A tick label of a log axis at log10 value `t`: the value itself, to 2 significant digits.
+pub fn log_tick(t: f64) -> String {
+    let v = 10f64.powf(t);
+    if !v.is_finite() {
+        return String::new();
+    }
+    let digits = (1 - v.log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// The y tick labels of panel `p` over `y0..y1`.
+fn y_tick_label(p: &Panel, fmt: &TickFormat, t: f64) -> String {
+    if p.log_y {
+        log_tick(t)
+    } else {
+        fmt.format(t)
+    }
+}
+
+/// Draws the caption and the legend strip of a panel; returns the legend's box and the
+/// height both take from the top of the cell.
+fn draw_caption_legend<DB: DrawingBackend>(
     canvas: &DrawingArea<DB, Shift>,
     cell: &DrawingArea<DB, Shift>,
     p: &Panel,
+    (left, right): (u32, u32),
     raster: bool,
-) -> Result<PanelBoxes, DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<(PixelRect, u32), DrawingAreaErrorKind<DB::ErrorType>> {
     let (cw, _) = cell.dim_in_pixel();
     let (cx, cy) = cell.get_base_pixel();
-    let ((x0, x1), (y0, y1)) = bounds(p);
-    let (xfmt, yfmt) = (TickFormat::new(x0, x1, X_LABELS), TickFormat::new(y0, y1, Y_LABELS));
-    let mut y_label_w = 0;
-    for t in RangedCoordf64::from(y0..y1).key_points(BoldPoints(Y_LABELS)) {
-        y_label_w = y_label_w.max(cell.estimate_text_size(&yfmt.format(t), &text(LABEL_SIZE))?.0);
-    }
-    let y_area = y_label_w + LABEL_SIZE + 26;
-    // The caption and the legend are centred over the plotting area (cell-relative).
-    let (left, right) = (MARGIN_LEFT + y_area, cw.saturating_sub(MARGIN_RIGHT).max(MARGIN_LEFT + y_area + 1));
     let centre = ((left + right) / 2) as i32;
-
     let caption = fitting_size(cell, &p.title, &CAPTION_SIZES, cw.saturating_sub(16))?;
     let caption_w = cell.estimate_text_size(&p.title, &text(caption))?.0 as i32;
     // Centred over the plot if it fits there, else over the cell.
@@ -319,6 +392,7 @@ fn draw_panel<DB: DrawingBackend>(
     let legend_h = rows.len() as u32 * LEGEND_ROW;
     let legend = PixelRect { x0: cx, y0: cy + top as i32, x1: cx + cw as i32, y1: cy + (top + legend_h) as i32 };
     let label_style = text(LEGEND_SIZE).pos(Pos::new(HPos::Left, VPos::Center));
+    let radius = marker_radius(p);
     for (r, row) in rows.iter().enumerate() {
         let total = row.last().map_or(0, |&(_, x, w)| x + w as i32);
         let x0 = cx + centre - total / 2;
@@ -327,7 +401,7 @@ fn draw_panel<DB: DrawingBackend>(
             let (s, look) = (&entries[i], entries[i].look);
             let sx = x0 + x;
             if s.markers {
-                marker(canvas, (sx + SAMPLE_LEN as i32 / 2, yc), look)?;
+                marker(canvas, (sx + SAMPLE_LEN as i32 / 2, yc), look, radius.min(5))?;
             } else {
                 let (a, b) = (f64::from(sx) + 0.5, f64::from(sx + SAMPLE_LEN as i32) + 0.5);
                 let line = vec![(a, f64::from(yc) + 0.5), (b, f64::from(yc) + 0.5)];
@@ -336,8 +410,54 @@ fn draw_panel<DB: DrawingBackend>(
             canvas.draw_text(s.label, &label_style, (sx + (SAMPLE_LEN + SAMPLE_GAP) as i32, yc))?;
         }
     }
+    Ok((legend, top + legend_h))
+}
 
-    let (_, rest) = cell.split_vertically(top + legend_h + 4);
+/// A panel's markers: large where they are few (medians, one point per gain), so they are
+/// seen and do not hide under each other's translucency; small in a dense scatter.
+fn marker_radius(p: &Panel) -> i32 {
+    let n: usize = p.series.iter().filter(|s| s.markers).map(|s| s.points.len()).sum();
+    if n <= 80 {
+        5
+    } else {
+        MARKER_RADIUS
+    }
+}
+
+/// The category names under a categorical x axis, centred on their positions.
+fn draw_categories<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    plot: PixelRect,
+    to_px: &dyn Fn((f64, f64)) -> (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let style = text(LABEL_SIZE).pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, name) in p.x_categories.iter().enumerate() {
+        let (x, _) = to_px(((i + 1) as f64, 0.0));
+        canvas.draw_text(name, &style, (x as i32, plot.y1 + 6))?;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    cell: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    raster: bool,
+) -> Result<PanelBoxes, DrawingAreaErrorKind<DB::ErrorType>> {
+    let p = &*plotted(p);
+    let (cw, _) = cell.dim_in_pixel();
+    let ((x0, x1), (y0, y1)) = bounds(p);
+    let (xfmt, yfmt) = (TickFormat::new(x0, x1, X_LABELS), TickFormat::new(y0, y1, Y_LABELS));
+    let mut y_label_w = 0;
+    for t in RangedCoordf64::from(y0..y1).key_points(BoldPoints(Y_LABELS)) {
+        y_label_w = y_label_w.max(cell.estimate_text_size(&y_tick_label(p, &yfmt, t), &text(LABEL_SIZE))?.0);
+    }
+    let y_area = y_label_w + LABEL_SIZE + 26;
+    let (left, right) = (MARGIN_LEFT + y_area, cw.saturating_sub(MARGIN_RIGHT).max(MARGIN_LEFT + y_area + 1));
+    let (legend, head) = draw_caption_legend(canvas, cell, p, (left, right), raster)?;
+
+    let (_, rest) = cell.split_vertically(head + 4);
     let mut chart = ChartBuilder::on(&rest)
         .margin_left(MARGIN_LEFT)
         .margin_right(MARGIN_RIGHT)
@@ -346,11 +466,12 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_area_size(2 * LABEL_SIZE + 18)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    let x_format = |v: &f64| xfmt.format(*v);
-    let y_format = |v: &f64| yfmt.format(*v);
-    chart
-        .configure_mesh()
-        .x_labels(X_LABELS)
+    let categorical = !p.x_categories.is_empty();
+    // A categorical axis gets its names drawn below, not plotters' numeric ticks.
+    let x_format = |v: &f64| if categorical { String::new() } else { xfmt.format(*v) };
+    let y_format = |v: &f64| y_tick_label(p, &yfmt, *v);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels(if categorical { 0 } else { X_LABELS })
         .y_labels(Y_LABELS)
         .x_label_formatter(&x_format)
         .y_label_formatter(&y_format)
@@ -360,32 +481,60 @@ fn draw_panel<DB: DrawingBackend>(
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
         .label_style(text(LABEL_SIZE))
-        .axis_desc_style(text(LABEL_SIZE))
-        .draw()?;
+        .axis_desc_style(text(LABEL_SIZE));
+    if categorical {
+        mesh.disable_x_mesh();
+    }
+    mesh.draw()?;
 
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     let plot = PixelRect { x0: xr.start, y0: yr.start, x1: xr.end, y1: yr.end };
     // Continuous pixel positions on the same scale as plotters' grid (which floors them).
     let (bx0, by0) = chart.backend_coord(&(x0, y0));
     let (bx1, by1) = chart.backend_coord(&(x1, y1));
-    let to_px = |(x, y): (f64, f64)| {
+    let to_px = move |(x, y): (f64, f64)| {
         (
             f64::from(bx0) + (x - x0) / (x1 - x0) * f64::from(bx1 - bx0) + 0.5,
             f64::from(by0) + (y - y0) / (y1 - y0) * f64::from(by1 - by0) + 0.5,
         )
     };
+    if categorical {
+        draw_categories(canvas, p, plot, &to_px)?;
+    }
+    draw_data(canvas, p, plot, (x0, x1), &to_px, raster)?;
+    Ok(PanelBoxes { plot, legend })
+}
+
+/// Level lines, range bars, curves and markers, then notes, clipped to `plot`.
+fn draw_data<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    plot: PixelRect,
+    (x0, x1): (f64, f64),
+    to_px: &dyn Fn((f64, f64)) -> (f64, f64),
+    raster: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     // Level lines first, under the curves, across the whole plot.
     let levels: Vec<Vec<(f64, f64)>> =
         p.levels.iter().filter(|l| l.y.is_finite()).map(|l| vec![to_px((x0, l.y)), to_px((x1, l.y))]).collect();
     stroke(canvas, &levels, LEVEL_LOOK, plot, raster)?;
+    // A range of one run (lo = hi) is no range: its marker alone shows it.
+    for r in p.ranges.iter().filter(|r| r.x.is_finite() && r.lo.is_finite() && r.hi.is_finite() && r.hi > r.lo) {
+        let look = Look { dash: &[], ..panel_look(p, r.series) };
+        let ((x, lo), (_, hi)) = (to_px((r.x, r.lo)), to_px((r.x, r.hi)));
+        let cap = 5.0;
+        let bar = vec![vec![(x, lo), (x, hi)], vec![(x - cap, lo), (x + cap, lo)], vec![(x - cap, hi), (x + cap, hi)]];
+        stroke(canvas, &bar, look, plot, raster)?;
+    }
+    let radius = marker_radius(p);
     for (i, s) in p.series.iter().enumerate() {
-        let look = look(i);
+        let look = panel_look(p, i);
         if s.markers {
             for &pt in s.points.iter().filter(|(x, y)| x.is_finite() && y.is_finite()) {
                 let (x, y) = to_px(pt);
                 let c = ((x - 0.5).round() as i32, (y - 0.5).round() as i32);
                 if plot.contains(c.0, c.1) {
-                    marker(canvas, c, look)?;
+                    marker(canvas, c, look, radius)?;
                 }
             }
         } else {
@@ -399,7 +548,97 @@ fn draw_panel<DB: DrawingBackend>(
             stroke(canvas, &runs, look, plot, raster)?;
         }
     }
-    Ok(PanelBoxes { plot, legend })
+    let style = text(LABEL_SIZE).pos(Pos::new(HPos::Left, VPos::Bottom));
+    for n in p.notes.iter().filter(|n| n.at.0.is_finite() && n.at.1.is_finite()) {
+        let (x, y) = to_px(n.at);
+        let at = (x as i32 + 6, y as i32 - 4);
+        if plot.contains(at.0, at.1) {
+            canvas.draw_text(&n.text, &style, at)?;
+        }
+    }
+    Ok(())
+}
+
+/// The title as lines that fit `width` at `size`: whole if it fits, else broken after the
+/// commas of its list of facts (a word that does not fit stays whole on its own line).
+fn wrap_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: u32,
+    width: u32,
+) -> Result<Vec<String>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let fits = |s: &str| area.estimate_text_size(s.trim_end(), &text(size)).map(|(w, _)| w <= width);
+    // Whole facts first; a fact too long for a line on its own is broken at its spaces.
+    let mut pieces: Vec<&str> = vec![];
+    for fact in facts(title) {
+        if fits(fact)? {
+            pieces.push(fact);
+        } else {
+            pieces.extend(fact.split_inclusive(' '));
+        }
+    }
+    let mut lines: Vec<String> = vec![];
+    let mut line = String::new();
+    for piece in pieces {
+        let trial = format!("{line}{piece}");
+        if !line.is_empty() && !fits(&trial)? {
+            lines.push(line.trim_end().to_string());
+            line = piece.to_string();
+        } else {
+            line = trial;
+        }
+    }
+    if !line.trim().is_empty() {
+        lines.push(line.trim_end().to_string());
+    }
+    Ok(lines)
+}
+
+/// The title's facts: the pieces between its top-level ", " (a bracketed "[set a = 1, b = 2]"
+/// stays one piece), each with its separator.
+fn facts(title: &str) -> Vec<&str> {
+    let (mut out, mut depth, mut start) = (vec![], 0i32, 0);
+    let bytes = title.as_bytes();
+    for (i, &b) in bytes.iter().enumerate() {
+        match b {
+            b'[' | b'(' => depth += 1,
+            b']' | b')' => depth -= 1,
+            b' ' if depth <= 0 && i > 0 && bytes[i - 1] == b',' => {
+                out.push(&title[start..=i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if start < title.len() {
+        out.push(&title[start..]);
+    }
+    out
+}
+
+/// Space above the title, so it clears the image's top edge.
+const TITLE_TOP: u32 = 10;
+
+/// Draws the title, centred, wrapped onto lines that keep clear of the edges; returns the
+/// height it takes.
+fn draw_title<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<u32, DrawingAreaErrorKind<DB::ErrorType>> {
+    let width = WIDTH - 60;
+    let size = fitting_size(canvas, title, &TITLE_SIZES[..2], width)?;
+    let lines = if canvas.estimate_text_size(title, &text(size))?.0 <= width {
+        vec![title.to_string()]
+    } else {
+        wrap_title(canvas, title, TITLE_SIZES[1], width)?
+    };
+    let size = if lines.len() == 1 { size } else { TITLE_SIZES[1] };
+    let style = text(size).pos(Pos::new(HPos::Center, VPos::Top));
+    let line_h = size + 6;
+    for (i, l) in lines.iter().enumerate() {
+        canvas.draw_text(l, &style, ((WIDTH / 2) as i32, (TITLE_TOP + i as u32 * line_h) as i32))?;
+    }
+    Ok(TITLE_TOP + lines.len() as u32 * line_h + 4)
 }
 
 fn draw<DB: DrawingBackend>(
@@ -410,8 +649,8 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<Vec<PanelBoxes>, String> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     canvas.fill(&WHITE).map_err(e)?;
-    let title_size = fitting_size(&canvas, title, &TITLE_SIZES, WIDTH - 40).map_err(e)?;
-    let root = canvas.titled(title, text(title_size)).map_err(e)?;
+    let title_h = draw_title(&canvas, title).map_err(e)?;
+    let (_, root) = canvas.split_vertically(title_h);
     let rows = panels.len().div_ceil(2);
     let cols = if panels.len() == 1 { 1 } else { 2 };
     let mut boxes = Vec::with_capacity(panels.len());
@@ -497,10 +736,12 @@ mod tests {
         use diveplane::output::panels::LevelLine;
         let flat = Series { label: "zero".into(), points: vec![(0.0, 0.0), (1.0, 0.0)], markers: false };
         let mut p = Panel { series: vec![flat], ..Panel::default() };
-        // Without a least span a constant gets the tiny default pad.
-        let (_, (y0, y1)) = bounds(&p);
-        assert!(y1 - y0 < 1e-6, "{y0}..{y1}");
+        // Without a least span a constant zero gets +-1, not its rounding noise.
+        assert_eq!(bounds(&p).1, (-1.0, 1.0));
+        p.min_y_span = 0.5;
+        assert_eq!(bounds(&p).1, (-1.0, 1.0));
         p.min_y_span = 1.0;
+        p.series[0].points = vec![(0.0, 1e-12), (1.0, -1e-12)];
         assert_eq!(bounds(&p).1, (-0.5, 0.5));
         // Level lines widen the axis to include them (the least span is then met).
         p.levels = vec![LevelLine { label: "limit".into(), y: 40.0 }, LevelLine { label: "limit".into(), y: -40.0 }];

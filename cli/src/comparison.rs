@@ -83,7 +83,12 @@ pub(crate) fn variant(base: &toml::Value, c: &Condition, p: &Plant, seed: Option
 /// thread count.
 pub(crate) fn in_parallel<T: Sync, R: Send>(jobs: &[T], threads: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
     let chunk = jobs.len().div_ceil(threads.max(1)).max(1);
-    let f = &f;
+    crate::progress::count(jobs.len() as u64);
+    let f = &|job: &T| {
+        let r = f(job);
+        crate::progress::tick();
+        r
+    };
     std::thread::scope(|scope| {
         let handles: Vec<_> =
             jobs.chunks(chunk).map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<_>>())).collect();

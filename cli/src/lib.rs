@@ -1,6 +1,7 @@
 //! The `diveplane` command line as a library: the clap definitions ([`args`]), one module
 //! per subcommand ([`commands`]), the output-folder lock and atomic replacement
-//! ([`outdir`]) and the figure renderer ([`render`]). The binary only parses and dispatches.
+//! ([`outdir`]), the figure renderer ([`render`]) and progress on stderr (`progress`). The
+//! binary only parses and dispatches.
 
 #![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
@@ -19,6 +20,7 @@ pub mod args;
 pub mod commands;
 pub(crate) mod comparison;
 pub mod outdir;
+pub(crate) mod progress;
 pub mod render;
 pub(crate) mod report;
 pub(crate) mod vehicle_study;

@@ -437,3 +437,35 @@ fn a_finished_resume_leaves_no_temporaries() {
         }
     }
 }
+
+#[test]
+fn without_a_terminal_the_sweep_prints_progress_lines() {
+    let dir = common::tempdir();
+    let sweep = small_sweep(dir.path());
+    let out = dir.path().join("out");
+    let run = common::output_within(
+        common::command()
+            .args(["sweep", s(&sweep), "--out", s(&out), "--threads", "1"])
+            .env("DIVEPLANE_PROGRESS_INTERVAL_S", "0.02"),
+        "sweep with progress",
+    );
+    let err = common::stderr(&run);
+    assert!(run.status.success(), "{err}");
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("progress: sweep")).collect();
+    assert!(lines.len() >= 2, "at least two progress lines in a sweep of 12 runs at 0.02 s:\n{err}");
+    assert!(lines.iter().all(|l| l.ends_with(" elapsed")), "{err}");
+    // Lines count runs of the 12; once two runs are done, they give a rate and the time left.
+    assert!(lines.iter().all(|l| l.contains("/12 runs")), "{err}");
+    let rated: Vec<&&str> = lines.iter().filter(|l| l.contains(" runs/s, about ")).collect();
+    assert!(!rated.is_empty() && rated.iter().all(|l| l.contains(" left, ")), "{err}");
+    // A bad interval is named and the default used.
+    let bad = common::output_within(
+        common::command()
+            .args(["sweep", s(&sweep), "--out", s(&out), "--force", "--threads", "1"])
+            .env("DIVEPLANE_PROGRESS_INTERVAL_S", "often"),
+        "sweep with a bad interval",
+    );
+    let err = common::stderr(&bad);
+    assert!(bad.status.success(), "{err}");
+    assert!(err.contains("DIVEPLANE_PROGRESS_INTERVAL_S=\"often\" is not a positive number of seconds"), "{err}");
+}

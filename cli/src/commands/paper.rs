@@ -62,6 +62,7 @@ fn run_all(
     let mut entries = Vec::new();
     let mut analysis = None;
     let mut failures = 0;
+    crate::progress::count(files.len() as u64);
     for path in files {
         let scenario = Scenario::load(path)?;
         let name = scenario.file.name.clone();
@@ -82,6 +83,7 @@ fn run_all(
             outcome,
             paper: scenario.file.paper.clone(),
         });
+        crate::progress::tick();
     }
     Ok((entries, analysis, failures))
 }
@@ -236,7 +238,7 @@ fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> 
         shard: diveplane_sweep::Shard { index: 0, count: 1 },
         resume: false,
         csv: true,
-        progress: None,
+        progress: Some(std::sync::Arc::new(crate::progress::set)),
         stop: None,
         stop_after_batches: None,
     };
@@ -304,6 +306,49 @@ fn run_tradeoff(sweep: &Path, out: &Path) -> Result<Vec<report::TradeoffPoint>> 
     Ok(points)
 }
 
+/// Times `paper`'s sections and names the running one in the progress lines.
+struct SectionTimer {
+    started: std::time::Instant,
+    current: Option<(&'static str, std::time::Instant)>,
+    done: Vec<(&'static str, f64)>,
+    count: usize,
+}
+
+impl SectionTimer {
+    fn new(sections: &PaperSections) -> SectionTimer {
+        let optional = [
+            sections.combined.is_some(),
+            sections.physical.is_some(),
+            sections.tradeoff.is_some(),
+            sections.comparison.is_some(),
+            sections.vehicle_computer.is_some(),
+        ];
+        // The paper scenarios and the report are always there.
+        let count = 2 + optional.iter().filter(|&&b| b).count();
+        SectionTimer { started: std::time::Instant::now(), current: None, done: Vec::new(), count }
+    }
+
+    /// Ends the running section and starts `name`.
+    fn begin(&mut self, name: &'static str) {
+        self.end();
+        self.current = Some((name, std::time::Instant::now()));
+        crate::progress::section(&format!("paper, section {} of {}: {name}", self.done.len() + 1, self.count));
+    }
+
+    fn end(&mut self) {
+        if let Some((name, t)) = self.current.take() {
+            self.done.push((name, t.elapsed().as_secs_f64()));
+        }
+    }
+
+    /// `paper took 92.1 s: paper scenarios 3.2 s, ...`.
+    fn finish(mut self) -> String {
+        self.end();
+        let parts: Vec<String> = self.done.iter().map(|(n, s)| format!("{n} {s:.1} s")).collect();
+        format!("paper took {:.1} s: {}", self.started.elapsed().as_secs_f64(), parts.join(", "))
+    }
+}
+
 fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) -> Result<()> {
     let files =
         scenario_files(dir, &["fig3_nominal", "fig3_slow", "fig4_large", "fig5_plus25", "fig5_minus25", "fig6_waves"])?;
@@ -312,11 +357,15 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
     }
     let out_dir = OutputDir::prepare(shown, force)?;
     let out = out_dir.path();
+    let _reporter = crate::progress::Reporter::start("paper");
+    let mut timer = SectionTimer::new(sections);
+    timer.begin("paper scenarios");
     let (entries, analysis, mut failures) = run_all(&files, out, shown)?;
     let combined_order =
         ["waves_depth_change", "waves_plus25", "waves_minus25", "pitch_setpoint", "waves_foils_passive"];
     let mut combined = Vec::new();
     if let Some(d) = &sections.combined {
+        timer.begin("combined scenarios");
         let (c, _, f) = run_all(&scenario_files(d, &combined_order)?, out, shown)?;
         failures += f;
         combined = c;
@@ -327,24 +376,31 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
             .into_iter()
             .chain(combined_order)
             .collect();
+        timer.begin("physical-vehicle scenarios");
         let (p, _, f) = run_all(&scenario_files(d, &order)?, out, shown)?;
         failures += f;
         physical = p;
     }
+    if sections.tradeoff.is_some() {
+        timer.begin("wave trade-off sweep");
+    }
     let tradeoff = sections.tradeoff.as_deref().map(|s| run_tradeoff(s, out)).transpose()?;
     let mut comparison = Vec::new();
     if let Some(d) = &sections.comparison {
+        timer.begin("law comparison");
         eprintln!("running the law comparison {} ...", d.display());
         comparison = comparison::run(d, 2)?;
         draw_comparison(&comparison, out)?;
     }
     let study = match &sections.vehicle_computer {
         Some(d) => {
+            timer.begin("vehicle-computer study");
             eprintln!("running the vehicle-computer study {} ...", d.display());
             Some(crate::vehicle_study::run(d, 2)?)
         }
         None => None,
     };
+    timer.begin("report");
     let analysis = analysis.ok_or_else(|| anyhow::anyhow!("{}: no scenario ran", dir.display()))?;
     let mut text = report::render(&analysis, &entries, &combined, "");
     let mut reference = entries;
@@ -372,6 +428,7 @@ fn write_paper(dir: &Path, sections: &PaperSections, shown: &Path, force: bool) 
     let report_path = out.join("report.md");
     crate::outdir::write_atomic(&report_path, text.as_bytes())?;
     out_dir.commit()?;
+    eprintln!("{}", timer.finish());
     let report_path = shown.join("report.md");
     outln!("{}", report_path.display());
     if failures > 0 {

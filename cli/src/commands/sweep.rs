@@ -34,14 +34,8 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = stop.clone();
     let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst));
-    let bar = progress_bar();
-    let progress = bar.clone().map(|bar| {
-        std::sync::Arc::new(move |done: u64, total: u64, failed: u64| {
-            bar.set_length(total);
-            bar.set_position(done);
-            bar.set_message(format!("failed {failed}"));
-        }) as diveplane_sweep::Progress
-    });
+    let reporter = crate::progress::Reporter::start("sweep");
+    let progress = Some(reporter.sweep_callback());
     let opts = diveplane_sweep::SweepOptions {
         out: dir.path().to_path_buf(),
         threads,
@@ -54,9 +48,7 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
     };
     let t0 = std::time::Instant::now();
     let outcome = diveplane_sweep::run(sweep, &opts);
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
+    drop(reporter);
     let summary = match outcome {
         Ok(summary) => summary,
         Err(diveplane_sweep::SweepError::Interrupted { done, total, .. }) => {
@@ -82,20 +74,6 @@ pub fn command(sweep: &Path, out: &Path, flags: SweepFlags) -> Result<()> {
         out.display()
     );
     Ok(())
-}
-
-/// A progress bar on stderr when it is a terminal.
-fn progress_bar() -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(0);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {msg}, {per_sec}, eta {eta}")
-    {
-        bar.set_style(style);
-    }
-    Some(bar)
 }
 
 /// Draws a finished sweep's `histograms` and `influence` figures from its runs.parquet.

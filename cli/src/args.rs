@@ -226,6 +226,21 @@ pub enum Command {
         #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: u64,
     },
+    /// Overlay two or more `run` folders in one figure and tabulate their summary.json metrics.
+    #[command(
+        after_help = "Writes compare.png/svg (depth z and y_r, camber, pitch, St of each run), compare.md (printed to stdout) and compare.csv into --out.\n\nExample:\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/nominal\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/k1_2 --set controller.k1=2\n  diveplane compare out/nominal out/k1_2 --out out/compare"
+    )]
+    Compare {
+        /// The `diveplane run` output folders (two or more).
+        #[arg(required = true, num_args = 2..)]
+        runs: Vec<PathBuf>,
+        /// Output folder (must be absent or empty unless --force).
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
+    },
     /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     #[command(
         after_help = "Example:\n  diveplane calibrate scenarios/paper/fig3_nominal.toml --target-camber-mm 26.3"

@@ -52,6 +52,7 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
             let flags = SweepFlags { threads, shard, resume, csv, force, stop_after_batches };
             commands::sweep::command(&sweep, &out, flags)
         }
+        Command::Compare { runs, out, force } => commands::compare::command(&runs, &out, force),
         Command::SweepMerge { dirs, out, force } => commands::sweep_merge::command(&dirs, &out, force),
     }
 }

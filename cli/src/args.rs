@@ -34,11 +34,14 @@ const SET_HELP: &str = "Override one value of the scenario file, KEY=VALUE with 
 pub enum Command {
     /// Linear analysis of a vehicle (Eq. 40-43): A, b, poles, zeros, mu1, mu2, k_p, C~.
     #[command(
-        after_help = "Examples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping"
+        after_help = "With --closed-loop the file is a scenario whose depth law is linear (pid, cascaded_pid, lqi): the loop L(s) broken at the camber input on the scenario's plant, its margins, sensitivity peak and Bode table.\n\nExamples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping\n  diveplane analyze scenarios/comparison/lqi.toml --closed-loop [--json]"
     )]
     Analyze {
-        /// Vehicle file.
+        /// Vehicle file (with --closed-loop: scenario file).
         vehicle: PathBuf,
+        /// Closed-loop analysis of the scenario's linear depth law: gain and phase margins, Ms, Bode table.
+        #[arg(long, conflicts_with = "pitch_model")]
+        closed_loop: bool,
         /// Print JSON only (with --pitch-model, the discrete model is its `pitch_model` key).
         #[arg(long)]
         json: bool,

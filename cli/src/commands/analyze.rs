@@ -1,5 +1,6 @@
 //! `diveplane analyze`: the linear analysis of a vehicle (Eq. 40-43) and its hull, fin and
-//! foil derivatives, and with `--pitch-model` the discrete pitch model of Eq. (21)-(33).
+//! foil derivatives, with `--pitch-model` the discrete pitch model of Eq. (21)-(33), and
+//! with `--closed-loop` the margins of a scenario's linear depth law.
 
 use crate::args::Mode;
 use crate::report;
@@ -217,6 +218,47 @@ fn print_pitch(pitch_json: Option<serde_json::Value>) -> Result<()> {
             "discrete pitch model (Eq. 21-33), state (q, theta~); arma: 1 + a_f1 q^-1 + a_f2 q^-2, predictor v and beta in ascending powers of q^-1 (v_0, v_1, v_2):\n{}",
             serde_json::to_string_pretty(&p)?
         );
+    }
+    Ok(())
+}
+
+/// `analyze SCENARIO --closed-loop`: L(s) of the scenario's depth law on its plant, broken
+/// at the camber input; its margins, sensitivity peak and Bode table.
+pub fn closed_loop(scenario: &Path, as_json: bool) -> Result<()> {
+    use diveplane::analysis::closed_loop::loop_model;
+    let s = super::load_scenario(scenario, &[])?;
+    let plant =
+        analyze_plant(s.plant_model()).with_context(|| format!("{}: the plant's linear model", scenario.display()))?;
+    let l = loop_model(&plant, s.closed_loop.depth_law()).with_context(|| scenario.display().to_string())?;
+    let m = l.margins().with_context(|| scenario.display().to_string())?;
+    let bode = l.bode(1e-3, 1e3, 25).with_context(|| scenario.display().to_string())?;
+    if as_json {
+        let bode: Vec<serde_json::Value> = bode
+            .iter()
+            .map(|&(w, db, deg)| serde_json::json!({"w_rad_s": w, "magnitude_db": db, "phase_deg": deg}))
+            .collect();
+        let v = serde_json::json!({"scenario": scenario.display().to_string(), "loop": l, "margins": m, "bode": bode});
+        outln!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    let at = |w: f64| if w.is_nan() { "(no crossover)".to_string() } else { format!("at w = {w:.6} rad/s") };
+    outln!("closed loop of {} on the plant of {}, broken at the camber input", l.law, scenario.display());
+    outln!("  L(s) = -K(s) (sI - A)^-1 b: closing the loop is 1 + L = 0 (python-control's convention)");
+    let db = 20.0 * m.gain_margin.log10();
+    outln!("  gain margin      {:.6} ({db:.3} dB) {}", m.gain_margin, at(m.phase_crossover_rad_s));
+    outln!("  phase margin     {:.4} deg {}", m.phase_margin_deg, at(m.gain_crossover_rad_s));
+    let w_ms = if m.sensitivity_peak_rad_s.is_finite() {
+        format!("at w = {:.6} rad/s", m.sensitivity_peak_rad_s)
+    } else {
+        "as w -> infinity (|S| <= 1 at every frequency)".to_string()
+    };
+    outln!("  sensitivity peak Ms = {:.6} {w_ms}", m.sensitivity_peak);
+    let stable = if m.closed_loop_stable { "stable" } else { "UNSTABLE" };
+    outln!("  closed loop      {stable} (largest real part of its eigenvalues {:.4e} 1/s)", m.closed_loop_max_real);
+    outln!("Bode of L(jw):");
+    outln!("  {:>12} {:>12} {:>12}", "w [rad/s]", "|L| [dB]", "arg L [deg]");
+    for (w, db, deg) in bode {
+        outln!("  {w:>12.4e} {db:>12.4} {deg:>12.4}");
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! Linear analysis of the design model (Eq. 40-43), and the passive vehicle's response
-//! to linear waves.
+//! to linear waves, and the closed-loop margins of the linear depth laws.
 
+pub mod closed_loop;
 mod linear;
 pub mod sampled;
 mod waves;

@@ -193,13 +193,24 @@ fn analyze_flags() {
     let out = ok(&["analyze", s(&v), "--pitch-model", "--json"]);
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((j["pitch_model"]["period_s"].as_f64().unwrap() - 0.1).abs() < 1e-12);
-    // The text output orders C~ as the paper and the README do, and says how polynomials read.
+    // The text output orders C~ as the state (z, w, q, theta), labelled, and says how polynomials read.
     let text = String::from_utf8(ok(&["analyze", s(&v)]).stdout).unwrap();
-    let c = text.lines().find(|l| l.starts_with("C~ (w, q, theta, z) = [")).expect("C~ line");
-    let last: f64 = c.trim_end_matches(']').rsplit(", ").next().unwrap().parse().unwrap();
-    assert_eq!(last, 1.0, "z entry last: {c}");
+    let c = text.lines().find(|l| l.starts_with("C~ (z, w, q, theta) = [")).expect("C~ line");
+    let first: f64 = c.trim_start_matches("C~ (z, w, q, theta) = [").split(", ").next().unwrap().parse().unwrap();
+    assert_eq!(first, 1.0, "z entry first: {c}");
+    assert!(text.contains("(paper 4.5325)") && text.contains("paper C~ / 1.009 (z, w, q, theta)"), "{text}");
     assert!(text.contains("numerator of z/delta, ascending powers of s"), "{text}");
     assert!(text.contains("denominator d_p(s), ascending powers of s"), "{text}");
+}
+
+#[test]
+fn analyze_prints_paper_values_only_for_the_paper_vehicle() {
+    let dir = common::tempdir();
+    let mine =
+        common::edited(&common::paper_vehicle(), &[("name = \"paper\"", "name = \"mine\"")], dir.path(), "mine.toml");
+    let text = String::from_utf8(ok(&["analyze", s(&mine)]).stdout).unwrap();
+    assert!(text.contains("mu1 = ") && text.contains("C~ (z, w, q, theta) = ["), "{text}");
+    assert!(!text.contains("paper"), "a user's vehicle gets no paper values:\n{text}");
 }
 
 #[test]

@@ -195,21 +195,35 @@ fn analyze(vehicle: &Path, as_json: bool, pitch: Option<PitchOptions>) -> Result
         return print_pitch(pitch_json);
     }
     outln!("non-minimum phase: one right-half-plane zero mu1, as Eq. (41) needs");
-    outln!("mu1 = {:.5} rad/s (paper {})", r.mu1, report::PAPER_MU1);
-    outln!("mu2 = {:.5} rad/s (paper {})", r.mu2, report::PAPER_MU2);
+    // The paper's values beside ours only for the paper's vehicle: its name, and the zeros
+    // it reproduces (a renamed copy or an edited one gets none).
+    let paper = params_name(vehicle).as_deref() == Some("paper")
+        && (r.mu1 / report::PAPER_MU1 - 1.0).abs() < 1e-3
+        && (r.mu2 / report::PAPER_MU2 - 1.0).abs() < 1e-3;
+    let beside = |v: f64| if paper { format!(" (paper {v})") } else { String::new() };
+    outln!("mu1 = {:.5} rad/s{}", r.mu1, beside(report::PAPER_MU1));
+    outln!("mu2 = {:.5} rad/s{}", r.mu2, beside(report::PAPER_MU2));
     outln!("k_p = {:.6} m/s^2 per m of camber", r.k_p);
-    // C~ in the order the paper prints it and the README uses: (w, q, theta, z).
+    // C~ in the state order of A, b, the JSON and export-model: (z, w, q, theta).
     let c = &r.c_tilde;
-    outln!("C~ (w, q, theta, z) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]", c[1], c[2], c[3], c[0]);
-    let p = report::PAPER_C_TILDE_WQTZ;
-    outln!(
-        "paper C~ / 1.009 (w, q, theta, z) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]",
-        p[0] / 1.009,
-        p[1] / 1.009,
-        p[2] / 1.009,
-        p[3] / 1.009
-    );
+    outln!("C~ (z, w, q, theta) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]", c[0], c[1], c[2], c[3]);
+    if paper {
+        // The paper prints (w, q, theta, z); shown here in state order, scaled to z = 1.
+        let p = report::PAPER_C_TILDE_WQTZ;
+        outln!(
+            "paper C~ / 1.009 (z, w, q, theta) = [{:.6e}, {:.6e}, {:.6e}, {:.6e}]",
+            p[3] / 1.009,
+            p[0] / 1.009,
+            p[1] / 1.009,
+            p[2] / 1.009
+        );
+    }
     print_pitch(pitch_json)
+}
+
+/// The vehicle file's `name`, if it loads.
+fn params_name(vehicle: &Path) -> Option<String> {
+    VehicleParams::load(vehicle).ok().map(|p| p.name)
 }
 
 fn print_pitch(pitch_json: Option<serde_json::Value>) -> Result<()> {

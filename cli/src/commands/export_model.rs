@@ -28,6 +28,7 @@ pub fn command(path: &Path) -> Result<()> {
         "controller": {
             "nominal": VehicleModel::new(&s.nominal).coefficients_json(),
             "c_tilde": controller.c_tilde(),
+            "c_tilde_order": ["z", "w", "q", "theta"],
             "b": s.analysis.b.as_slice(),
             "lambda": g.lambda,
             "k1": g.k1,

@@ -264,10 +264,19 @@ pub(crate) fn tune(scenario_path: &Path, spec_path: &Path, budget: usize, seed: 
     let held_tuned = evaluate(scenario_path, &job_sets(&spec, &tuned)?.1, threads);
     let name = law.get("name").and_then(|v| v.as_str()).unwrap_or("law");
     let mut header = String::new();
-    let _ = writeln!(header, "# {name}, tuned by `diveplane tune` (cli/src/tune.rs); regenerate every law with:");
+    let _ = writeln!(header, "# {name}, tuned by `diveplane tune` (cli/src/tune.rs) with:");
     let _ = writeln!(
         header,
-        "#   diveplane tune --all --spec sweeps/comparison.toml --out scenarios/comparison/tuned --budget {budget} --seed {seed}"
+        "#   diveplane tune {} --spec {} --budget {budget} --seed {seed}",
+        scenario_path.display(),
+        spec_path.display()
+    );
+    // Every run is on the law file's own vehicle: the spec sets only seas and plant scales.
+    let _ = writeln!(
+        header,
+        "# Vehicle: {} ({}), the law file's own, in every training and held-out run.",
+        scenario.nominal.name,
+        law.get("vehicle").and_then(|v| v.as_str()).unwrap_or("?")
     );
     let _ = writeln!(
         header,

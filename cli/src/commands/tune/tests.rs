@@ -36,6 +36,9 @@ fn tuning_is_deterministic_for_a_seed_and_any_thread_count() {
     assert_eq!(a.text, c.text);
     assert_eq!(a.train.1.to_bits(), b.train.1.to_bits());
     assert!(a.text.contains("Held out (1 runs"), "{}", a.text);
+    // The header names the vehicle trained on (the law file's own) and the command run.
+    assert!(a.text.contains("# Vehicle: physical ("), "{}", a.text);
+    assert!(a.text.contains(&format!("#   diveplane tune {} --spec {}", law.display(), spec.display())), "{}", a.text);
     // The written file is a scenario of the same law.
     let file: diveplane::scenario::ScenarioFile = toml::from_str(&a.text).unwrap();
     assert!(matches!(file.controller, ControllerSpec::CascadedPid(_)));

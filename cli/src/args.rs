@@ -34,11 +34,14 @@ const SET_HELP: &str = "Override one value of the scenario file, KEY=VALUE with 
 pub enum Command {
     /// Linear analysis of a vehicle (Eq. 40-43): A, b, poles, zeros, mu1, mu2, k_p, C~.
     #[command(
-        after_help = "Examples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping"
+        after_help = "With --closed-loop the file is a scenario whose depth law is linear (pid, cascaded_pid, lqi): the loop L(s) broken at the camber input on the scenario's plant, its margins, sensitivity peak and Bode table.\n\nExamples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping\n  diveplane analyze scenarios/comparison/lqi.toml --closed-loop [--json]"
     )]
     Analyze {
-        /// Vehicle file.
+        /// Vehicle file (with --closed-loop: scenario file).
         vehicle: PathBuf,
+        /// Closed-loop analysis of the scenario's linear depth law: gain and phase margins, Ms, Bode table.
+        #[arg(long, conflicts_with = "pitch_model")]
+        closed_loop: bool,
         /// Print JSON only (with --pitch-model, the discrete model is its `pitch_model` key).
         #[arg(long)]
         json: bool,
@@ -225,6 +228,21 @@ pub enum Command {
         /// Threads for the runs of one evaluation (results do not depend on it).
         #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: u64,
+    },
+    /// Overlay two or more `run` folders in one figure and tabulate their summary.json metrics.
+    #[command(
+        after_help = "Writes compare.png/svg (depth z and y_r, camber, pitch, St of each run), compare.md (printed to stdout) and compare.csv into --out.\n\nExample:\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/nominal\n  diveplane run scenarios/paper/fig3_nominal.toml --out out/k1_2 --set controller.k1=2\n  diveplane compare out/nominal out/k1_2 --out out/compare"
+    )]
+    Compare {
+        /// The `diveplane run` output folders (two or more).
+        #[arg(required = true, num_args = 2..)]
+        runs: Vec<PathBuf>,
+        /// Output folder (must be absent or empty unless --force).
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace a non-empty --out (its help text is FORCE_HELP).
+        #[arg(long, help = FORCE_HELP)]
+        force: bool,
     },
     /// Print the camber_ref (m) that makes a scenario's peak camber equal a target.
     #[command(

@@ -25,7 +25,8 @@ fn main() -> ExitCode {
 
 fn dispatch(command: Command) -> anyhow::Result<()> {
     match command {
-        Command::Analyze { vehicle, json, pitch_model, frequency_hz, st_star, mode, theta_star_deg } => {
+        Command::Analyze { vehicle, closed_loop: true, json, .. } => commands::analyze::closed_loop(&vehicle, json),
+        Command::Analyze { vehicle, json, pitch_model, frequency_hz, st_star, mode, theta_star_deg, .. } => {
             let flags = PitchFlags { pitch_model, frequency_hz, st_star, mode, theta_star_deg };
             commands::analyze::command(&vehicle, json, flags)
         }
@@ -52,6 +53,7 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
             let flags = SweepFlags { threads, shard, resume, csv, force, stop_after_batches };
             commands::sweep::command(&sweep, &out, flags)
         }
+        Command::Compare { runs, out, force } => commands::compare::command(&runs, &out, force),
         Command::SweepMerge { dirs, out, force } => commands::sweep_merge::command(&dirs, &out, force),
     }
 }

@@ -28,7 +28,7 @@ pub struct Sample {
     pub delta_cmd: f64,
     /// Whether the camber actuator was at a limit.
     pub camber_at_limit: bool,
-    /// The depth law's own outputs, in [`DepthLaw::diagnostics`] order (zeros beyond).
+    /// The depth law's own outputs, in [`DepthLaw::diagnostics`](crate::control::DepthLaw::diagnostics) order (zeros beyond).
     pub diagnostics: [f64; MAX_DIAGNOSTICS],
     /// Wave heave force f_d (N).
     pub f_d: f64,
@@ -65,7 +65,7 @@ pub struct CycleLog {
     pub clipped: bool,
     /// A-priori one-step prediction error (rad), from k = 1.
     pub prediction_error: Option<f64>,
-    /// The pitch law's estimate after the update, in [`PitchLaw::estimates`] order (zeros
+    /// The pitch law's estimate after the update, in [`PitchLaw::estimates`](crate::control::PitchLaw::estimates) order (zeros
     /// beyond).
     pub estimate: [f64; MAX_ESTIMATES],
 }

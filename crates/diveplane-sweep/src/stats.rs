@@ -20,7 +20,7 @@ pub fn is_seed(parameter: &str) -> bool {
 }
 
 /// A metric's name as an axis label: the unit suffix of its key in brackets
-/// (`settling_time_s` is "settling time [s]").
+/// (`settling_time_s` is "settling time \[s\]").
 pub fn with_unit(key: &str) -> String {
     for (suffix, unit) in
         [("_m_s", "m/s"), ("_m2_s", "m² s"), ("_deg", "deg"), ("_rad", "rad"), ("_m", "m"), ("_s", "s")]

@@ -577,15 +577,31 @@ fn fuzz_long() {
             save_reproducer(&out, n, &case, &args, &outcome, dir.path());
         }
         n += 1;
+        // After every case, so that a campaign stopped early still leaves its table.
+        write_counts(&out, n, t0.elapsed().as_secs_f64(), seed, &counts, false);
     }
-    let summary = serde_json::json!({
-        "cases": n,
-        "seconds": t0.elapsed().as_secs_f64(),
-        "seed": seed,
-        "counts": counts,
-    });
-    std::fs::write(out.join("counts.json"), serde_json::to_vec_pretty(&summary).unwrap()).unwrap();
+    let summary = write_counts(&out, n, t0.elapsed().as_secs_f64(), seed, &counts, true);
     eprintln!("{summary}");
     let failures: usize = counts.iter().filter(|(c, _)| is_failure(c)).map(|(_, n)| n).sum();
     assert_eq!(failures, 0, "failing cases saved in {}", out.display());
+}
+
+/// Writes the campaign's table to `out/counts.json` (`finished` false while it runs).
+fn write_counts(
+    out: &Path,
+    cases: usize,
+    seconds: f64,
+    seed: u64,
+    counts: &BTreeMap<&str, usize>,
+    finished: bool,
+) -> serde_json::Value {
+    let summary = serde_json::json!({
+        "cases": cases,
+        "seconds": seconds,
+        "seed": seed,
+        "finished": finished,
+        "counts": counts,
+    });
+    std::fs::write(out.join("counts.json"), serde_json::to_vec_pretty(&summary).unwrap()).unwrap();
+    summary
 }

@@ -3,10 +3,12 @@
 //! and builds the one closed loop of [`crate::sim::ClosedLoop`], and [`Scenario::run`]
 //! simulates it.
 
+mod actuators;
 mod disturbance;
 mod file;
 mod laws;
 mod metrics;
+mod run;
 mod vehicle_computer;
 
 pub use disturbance::DisturbanceList;
@@ -16,15 +18,15 @@ pub use laws::{
     ScenarioPitchLaw, SceneLaw, SwitchingSpec,
 };
 pub use metrics::{ActuatorMetrics, CombinedMetrics, SampleMetrics, Summary, VehicleComputerMetrics};
+pub use run::{PlantSample, RunFailure, RunResult};
 
 use crate::analysis::{analyze_plant, LinearAnalysis};
 use crate::config::{load_toml, resolve_beside, ConfigError};
 use crate::control::pitch_model::PitchModel;
 use crate::control::{CommandGenerator, GovernorSettings, HeldFoils, ReferenceGovernor};
 use crate::disturbance::Disturbances;
-use crate::sim::sampled::TickRecord;
-use crate::sim::{ClosedLoop, CycleLog, DormandPrince, PitchSetpoint, Rk4, Sample, Sampling, SimError};
-use crate::sim::{Dop853, LoopRun, StepStats, Stepper, Tolerances, MAX_STATES};
+use crate::sim::Tolerances;
+use crate::sim::{ClosedLoop, PitchSetpoint, Rk4, Sampling};
 use crate::vehicle::{CamberActuator, VehicleModel, VehicleParams};
 use laws::control_error;
 use std::path::{Path, PathBuf};
@@ -102,49 +104,6 @@ pub struct Scenario {
     pub integrator: Integrator,
     /// What is valid but questionable (printed by the CLI before a run).
     pub warnings: Vec<String>,
-}
-
-/// The plant state `(t, [z, w, q, theta])` at one output time (s; m, m/s, rad/s, rad).
-pub type PlantSample = (f64, [f64; 4]);
-
-/// What a run keeps of its output samples.
-enum Outputs<'a> {
-    /// Every sample.
-    Samples,
-    /// None: they go into the metrics.
-    Metrics(&'a mut SampleMetrics),
-    /// The plant state at each output time.
-    States(&'a mut Vec<PlantSample>),
-}
-
-/// The result of one run.
-#[derive(Clone, Debug)]
-pub struct RunResult {
-    /// Samples on the output grid.
-    pub samples: Vec<Sample>,
-    /// One entry per flap cycle (combined controller with active foils).
-    pub cycles: Vec<CycleLog>,
-    /// One entry per control tick (sampled-data runs).
-    pub ticks: Vec<TickRecord>,
-    /// Integrator counters.
-    pub stats: StepStats,
-    /// Metrics.
-    pub summary: Summary,
-}
-
-/// A run that stopped early: the error, and the samples taken before it.
-#[derive(Debug, thiserror::Error)]
-#[error("{error}")]
-pub struct RunFailure {
-    /// Why it stopped (time and state included).
-    #[source]
-    pub error: Box<SimError>,
-    /// Samples up to the failure.
-    pub partial: Vec<Sample>,
-    /// Flap cycles up to the failure.
-    pub cycles: Vec<CycleLog>,
-    /// Control ticks up to the failure (sampled-data runs).
-    pub ticks: Vec<TickRecord>,
 }
 
 fn finite(path: &Path, field: &str, v: f64) -> Result<f64, ConfigError> {
@@ -470,93 +429,6 @@ impl Scenario {
         self.closed_loop.plant()
     }
 
-    /// The camber actuator: the vehicle file's limits, each tightened by the scenario's. A
-    /// scenario never loosens a limit of the vehicle it flies: a larger camber or rate limit, a
-    /// faster servo, or `unlimited` on a limited fin is an error naming both files' keys.
-    fn camber_actuator(
-        path: &Path,
-        vehicle_path: &Path,
-        file: &ScenarioFile,
-        nominal: &VehicleParams,
-        plant: &VehicleModel,
-    ) -> Result<CamberActuator, ConfigError> {
-        let v = &nominal.actuators.camber;
-        let spec = file.actuators.clone().unwrap_or_default();
-        let from_vehicle = |a: &Option<crate::vehicle::Param>| a.as_ref().map(|p| p.value);
-        let (v_max, v_rate, v_lag) = (from_vehicle(&v.max), from_vehicle(&v.rate_max), from_vehicle(&v.lag));
-        if spec.unlimited {
-            if let Some((key, _)) =
-                [("max", v_max), ("rate_max", v_rate), ("lag", v_lag)].iter().find(|(_, x)| x.is_some())
-            {
-                return Err(ConfigError::invalid(
-                    path,
-                    "actuators.unlimited",
-                    format!(
-                        "the vehicle {} sets actuators.camber.{key}, and a scenario may tighten a vehicle's limits but never drop them (for an ideal-fin study, fly a copy of the vehicle file without [actuators.camber])",
-                        vehicle_path.display()
-                    ),
-                ));
-            }
-        }
-        // (scenario key, vehicle key, scenario value, vehicle value, true when the scenario's
-        // value is looser: a larger limit or a shorter lag).
-        let checks = [
-            ("camber_max_m", "max", spec.camber_max_m, v_max, "m", false),
-            ("camber_rate_max_m_s", "rate_max", spec.camber_rate_max_m_s, v_rate, "m/s", false),
-            ("camber_lag_s", "lag", spec.camber_lag_s, v_lag, "s", true),
-        ];
-        for (key, vehicle_key, s, vv, unit, lower_is_looser) in checks {
-            let (Some(s), Some(vv)) = (s, vv) else { continue };
-            let looser = if lower_is_looser { s < vv } else { s > vv };
-            if looser {
-                return Err(ConfigError::invalid(
-                    path,
-                    format!("actuators.{key}"),
-                    format!(
-                        "{} {unit} loosens the vehicle's actuators.camber.{vehicle_key} = {} {unit} ({}): a scenario may only tighten a vehicle's limits",
-                        crate::config::number(s),
-                        crate::config::number(vv),
-                        vehicle_path.display()
-                    ),
-                ));
-            }
-        }
-        let max = spec.camber_max_m.or(v_max);
-        let rate = spec.camber_rate_max_m_s.or(v_rate);
-        let lag = spec.camber_lag_s.or(v_lag);
-        let where_ = |field: &str| -> (PathBuf, String) {
-            let scenario_field = match field {
-                "max_m" => ("actuators.camber_max_m", spec.camber_max_m.is_some()),
-                "rate_max_m_s" => ("actuators.camber_rate_max_m_s", spec.camber_rate_max_m_s.is_some()),
-                _ => ("actuators.camber_lag_s", spec.camber_lag_s.is_some()),
-            };
-            if scenario_field.1 {
-                (path.to_path_buf(), scenario_field.0.to_string())
-            } else {
-                let vf = match field {
-                    "max_m" => "actuators.camber.max",
-                    "rate_max_m_s" => "actuators.camber.rate_max",
-                    _ => "actuators.camber.lag",
-                };
-                (vehicle_path.to_path_buf(), vf.to_string())
-            }
-        };
-        let actuator = CamberActuator::new(max, rate, lag).map_err(|e| {
-            let (f, name) = where_(e.field);
-            ConfigError::invalid(&f, name, e.to_string())
-        })?;
-        let trim = plant.trim_camber();
-        if actuator.max().is_finite() && !(trim.abs() < actuator.max()) {
-            let (f, name) = where_("max_m");
-            return Err(ConfigError::invalid(
-                &f,
-                name,
-                format!("the limit {} m is below the {:.4e} m of camber the steady trim needs", actuator.max(), trim),
-            ));
-        }
-        Ok(actuator)
-    }
-
     /// The reference governor a camber limit calls for, with the loop's unit-step camber
     /// response measured on the nominal model in calm water, with the actuator's lag but no
     /// limits and the pitch set point held: the camber of a small target step minus that of
@@ -629,80 +501,6 @@ impl Scenario {
         ReferenceGovernor::new(settings, lambda, initial_depth, target_depth, camber_max, response)
             .map(Some)
             .map_err(|e| control_error(path, "command.governor", e))
-    }
-
-    /// Simulates the scenario.
-    pub fn run(&self) -> Result<RunResult, RunFailure> {
-        let run = self.loop_run(Outputs::Samples);
-        match run.outcome {
-            Ok(stats) => {
-                let metrics = SampleMetrics::of(&run.samples, self.target_depth());
-                let summary = self.summary(&metrics, &run, stats);
-                Ok(RunResult { samples: run.samples, cycles: run.cycles, ticks: run.ticks, stats, summary })
-            }
-            Err(error) => {
-                Err(RunFailure { error: Box::new(error), partial: run.samples, cycles: run.cycles, ticks: run.ticks })
-            }
-        }
-    }
-
-    /// Simulates the scenario for its metrics alone: the samples go into the metrics as the
-    /// loop produces them, and none is kept (what a sweep runs). The summary is [`Self::run`]'s,
-    /// to the bit.
-    pub fn run_summary(&self) -> Result<Summary, Box<SimError>> {
-        let n = self.sampling.count();
-        let mut metrics = SampleMetrics::new(self.target_depth(), self.sampling.time(n.saturating_sub(1)));
-        let run = self.loop_run(Outputs::Metrics(&mut metrics));
-        match run.outcome {
-            Ok(stats) => Ok(self.summary(&metrics, &run, stats)),
-            Err(error) => Err(Box::new(error)),
-        }
-    }
-
-    /// Simulates the scenario for the plant state alone, `(t, [z, w, q, theta])` at each
-    /// output time, with the counters: the law is not evaluated at the samples, and there
-    /// are no metrics.
-    pub fn run_states(&self) -> Result<(Vec<PlantSample>, StepStats), Box<SimError>> {
-        let mut states = Vec::with_capacity(self.sampling.count());
-        let run = self.loop_run(Outputs::States(&mut states));
-        run.outcome.map(|stats| (states, stats)).map_err(Box::new)
-    }
-
-    /// One run with this scenario's integrator.
-    fn loop_run(&self, outputs: Outputs) -> LoopRun {
-        fn go<St: Stepper<MAX_STATES>>(s: &Scenario, st: St, outputs: Outputs) -> LoopRun {
-            let (l, x0, grid) = (&s.closed_loop, s.initial, s.sampling);
-            match outputs {
-                Outputs::Samples => l.run(st, x0, grid),
-                Outputs::Metrics(m) => l.run_observed(st, x0, grid, |x| m.push(x)),
-                Outputs::States(v) => l.run_states(st, x0, grid, |t, x| v.push((t, x))),
-            }
-        }
-        match self.integrator {
-            Integrator::Rk4 { step } => go(self, Rk4::new(step), outputs),
-            Integrator::Dopri5(tol) => go(self, DormandPrince::new(tol), outputs),
-            Integrator::Dop853(tol) => go(self, Dop853::new(tol), outputs),
-        }
-    }
-
-    /// The summary from the sample metrics and the run's cycles, ticks and counters.
-    fn summary(&self, metrics: &SampleMetrics, run: &LoopRun, stats: StepStats) -> Summary {
-        let mut summary = metrics.summary(stats);
-        if self.closed_loop.foils().is_some() {
-            summary.combined = Some(metrics.combined(&run.cycles, run.clip_count, run.estimate_max_abs));
-        }
-        summary.actuators = metrics.actuators(&run.cycles, self.closed_loop.camber_actuator());
-        if let (Some(vc), Some(period)) = (&self.file.vehicle_computer, self.closed_loop.control_period()) {
-            let sensors = self.closed_loop.sensor_suite_name().unwrap_or("ideal").to_string();
-            let estimator = self.closed_loop.estimator_name().unwrap_or_default();
-            summary.vehicle_computer = Some(metrics.vehicle_computer(
-                &run.ticks,
-                &run.cycles,
-                (period, vc.delay_samples, &sensors, estimator),
-                self.closed_loop.camber_actuator().max(),
-            ));
-        }
-        summary
     }
 }
 

@@ -103,7 +103,8 @@ def test_plot_draws_the_paper_layout(repo, tmp_path):
     axes = [ax for ax in fig.axes if ax.get_visible()]
     titles = [p["title"] for p in r.panels()]
     assert [ax.get_title() for ax in axes] == titles
-    assert titles[0].startswith("(a)") and len(titles) == 4
+    # Fig. 3's four panels, with the pitch rate apart from the heave velocity (its own unit).
+    assert titles[0].startswith("(a)") and len(titles) == 5 and titles[4].startswith("(e) pitch rate")
     # Panel (a) holds z_a, z and y_r, with the run's depth as its second line.
     np.testing.assert_array_equal(axes[0].lines[1].get_ydata(), r["z_m"])
     fig.savefig(tmp_path / "fig3.png")

@@ -11,7 +11,9 @@
 //! is clipped to its plotting area, split only at non-finite points, and on the bitmap
 //! rasterized as a 2 px anti-aliased stroke taking the maximum coverage per pixel.
 
-use diveplane::output::panels::{Panel, Series};
+use axes::{bounds, y_tick_label, TickFormat};
+pub use axes::{least_span, log_tick};
+use diveplane::output::panels::Panel;
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -20,8 +22,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::Once;
 use stroke::stroke;
+use title::draw_title;
 
+mod axes;
 mod stroke;
+mod title;
 
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -121,118 +126,6 @@ fn panel_look(p: &Panel, i: usize) -> Look {
 
 fn text(size: u32) -> TextStyle<'static> {
     ("sans-serif", f64::from(size)).into_font().color(&BLACK)
-}
-
-/// Whether the curve runs vertically along `x = x0` or `x = x1` (a histogram outline).
-fn vertical_edge(s: &Series, x0: f64, x1: f64) -> bool {
-    !s.markers && s.points.windows(2).any(|w| w[0].0 == w[1].0 && (w[0].0 == x0 || w[0].0 == x1) && w[0].1 != w[1].1)
-}
-
-/// The largest coordinate that sets an axis: plotters' tick search does not end on a
-/// range near f64's limits, and such a point is off any readable scale anyway (it is clipped).
-const PLOT_LIMIT: f64 = 1e15;
-
-fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for &(x, y) in panel.series.iter().flat_map(|s| &s.points) {
-        if x.abs() <= PLOT_LIMIT && y.abs() <= PLOT_LIMIT {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min(y);
-            y1 = y1.max(y);
-        }
-    }
-    if !(x0.is_finite() && y0.is_finite()) {
-        return ((0.0, 1.0), (-1.0, 1.0));
-    }
-    // Level lines are always in view.
-    for l in panel.levels.iter().filter(|l| l.y.abs() <= PLOT_LIMIT) {
-        y0 = y0.min(l.y);
-        y1 = y1.max(l.y);
-    }
-    // A categorical axis holds each category's group with half a slot either side.
-    if !panel.x_categories.is_empty() {
-        (x0, x1) = (0.5, panel.x_categories.len() as f64 + 0.5);
-    }
-    for r in panel.ranges.iter().filter(|r| r.lo.abs() <= PLOT_LIMIT && r.hi.abs() <= PLOT_LIMIT) {
-        y0 = y0.min(r.lo);
-        y1 = y1.max(r.hi);
-    }
-    // A time axis whose first point is just after 0 (per-cycle values from the first cycle
-    // on) starts at 0, so it gets a 0 tick like its neighbours.
-    if x0 > 0.0 && x0 < 0.1 * (x1 - x0) && !panel.series.iter().any(|s| s.markers) && panel.x_categories.is_empty() {
-        x0 = 0.0;
-    }
-    if x1 <= x0 {
-        (x0, x1) = (x0 - 0.5, x0 + 0.5);
-    } else if panel.x_categories.is_empty() && panel.series.iter().any(|s| s.markers || vertical_edge(s, x0, x1)) {
-        // Markers on the edge of a scatter plot stay whole, and the first and last rise
-        // of a histogram's outline stay clear of the axis.
-        let pad = (x1 - x0) * if panel.series.iter().any(|s| s.markers) { 0.03 } else { 0.012 };
-        (x0, x1) = (x0 - pad, x1 + pad);
-    }
-    // The panel's least span, centred on the data, and for a constant 20 % of its level:
-    // a St held at St* was autoscaled to its rounding noise, ticks 0.08995.
-    let least = panel.min_y_span.max(least_span(y0, y1));
-    let pad = ((y1 - y0) * 0.06).max(1e-9);
-    let (mut y0, mut y1) = (y0 - pad, y1 + pad);
-    if least.is_finite() && y1 - y0 < least {
-        let (mid, half) = (0.5 * (y0 + y1), 0.5 * least);
-        (y0, y1) = (mid - half, mid + half);
-    }
-    ((x0, x1), (y0, y1))
-}
-
-/// The least span of a y axis over data in `y0..y1`. For data constant to 1 part in 10^4
-/// it is 20 % of their level (so a constant reads as one, its value in the middle of a
-/// readable scale), and 2 when they are all zero; otherwise 0 (the data set the axis).
-pub fn least_span(y0: f64, y1: f64) -> f64 {
-    let level = y0.abs().max(y1.abs());
-    if !(level.is_finite() && y1 - y0 <= 1e-4 * level) {
-        0.0
-    } else if level > 0.0 {
-        0.2 * level
-    } else {
-        2.0
-    }
-}
-
-/// Tick labels at one precision for a whole axis: as many decimals as the tick step
-/// needs and no more, and never "-0".
-struct TickFormat {
-    decimals: usize,
-    scientific: bool,
-}
-
-impl TickFormat {
-    /// For the ticks plotters draws on `lo..hi` with `labels` labels at most.
-    fn new(lo: f64, hi: f64, labels: usize) -> Self {
-        let ticks = RangedCoordf64::from(lo..hi).key_points(BoldPoints(labels));
-        let mut step = ticks.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
-        if !(step.is_finite() && step > 0.0) {
-            step = (hi - lo).abs().max(f64::MIN_POSITIVE);
-        }
-        let magnitude = ticks.iter().fold(lo.abs().max(hi.abs()), |m, t| m.max(t.abs()));
-        let fits = |d: usize| {
-            let scale = 10f64.powi(d as i32);
-            ticks.iter().all(|t| ((t * scale).round() / scale - t).abs() <= step * 1e-3)
-        };
-        match (0..=6).find(|&d| fits(d)) {
-            Some(decimals) if magnitude < 1e6 => Self { decimals, scientific: false },
-            _ => {
-                let digits = (magnitude.log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize;
-                Self { decimals: digits, scientific: true }
-            }
-        }
-    }
-
-    fn format(&self, v: f64) -> String {
-        let s = if self.scientific { format!("{:.*e}", self.decimals, v) } else { format!("{:.*}", self.decimals, v) };
-        match s.strip_prefix('-') {
-            Some(rest) if rest.chars().take_while(|c| *c != 'e').all(|c| c == '0' || c == '.') => rest.to_string(),
-            _ => s,
-        }
-    }
 }
 
 /// The largest of `sizes` at which `s` fits in `width` pixels (else the smallest).
@@ -344,25 +237,6 @@ fn plotted(p: &Panel) -> std::borrow::Cow<'_, Panel> {
     q.notes.iter_mut().for_each(|n| n.at.1 = log(n.at.1));
     q.min_y_span = 0.0;
     std::borrow::Cow::Owned(q)
-}
-
-/// A tick label of a log axis at log10 value `t`: the value itself, to 2 significant digits.
-pub fn log_tick(t: f64) -> String {
-    let v = 10f64.powf(t);
-    if !v.is_finite() {
-        return String::new();
-    }
-    let digits = (1 - v.log10().floor() as i32).max(0) as usize;
-    format!("{v:.digits$}")
-}
-
-/// The y tick labels of panel `p` over `y0..y1`.
-fn y_tick_label(p: &Panel, fmt: &TickFormat, t: f64) -> String {
-    if p.log_y {
-        log_tick(t)
-    } else {
-        fmt.format(t)
-    }
 }
 
 /// Draws the caption and the legend strip of a panel; returns the legend's box and the
@@ -559,88 +433,6 @@ fn draw_data<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The title as lines that fit `width` at `size`: whole if it fits, else broken after the
-/// commas of its list of facts (a word that does not fit stays whole on its own line).
-fn wrap_title<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    title: &str,
-    size: u32,
-    width: u32,
-) -> Result<Vec<String>, DrawingAreaErrorKind<DB::ErrorType>> {
-    let fits = |s: &str| area.estimate_text_size(s.trim_end(), &text(size)).map(|(w, _)| w <= width);
-    // Whole facts first; a fact too long for a line on its own is broken at its spaces.
-    let mut pieces: Vec<&str> = vec![];
-    for fact in facts(title) {
-        if fits(fact)? {
-            pieces.push(fact);
-        } else {
-            pieces.extend(fact.split_inclusive(' '));
-        }
-    }
-    let mut lines: Vec<String> = vec![];
-    let mut line = String::new();
-    for piece in pieces {
-        let trial = format!("{line}{piece}");
-        if !line.is_empty() && !fits(&trial)? {
-            lines.push(line.trim_end().to_string());
-            line = piece.to_string();
-        } else {
-            line = trial;
-        }
-    }
-    if !line.trim().is_empty() {
-        lines.push(line.trim_end().to_string());
-    }
-    Ok(lines)
-}
-
-/// The title's facts: the pieces between its top-level ", " (a bracketed "[set a = 1, b = 2]"
-/// stays one piece), each with its separator.
-fn facts(title: &str) -> Vec<&str> {
-    let (mut out, mut depth, mut start) = (vec![], 0i32, 0);
-    let bytes = title.as_bytes();
-    for (i, &b) in bytes.iter().enumerate() {
-        match b {
-            b'[' | b'(' => depth += 1,
-            b']' | b')' => depth -= 1,
-            b' ' if depth <= 0 && i > 0 && bytes[i - 1] == b',' => {
-                out.push(&title[start..=i]);
-                start = i + 1;
-            }
-            _ => {}
-        }
-    }
-    if start < title.len() {
-        out.push(&title[start..]);
-    }
-    out
-}
-
-/// Space above the title, so it clears the image's top edge.
-const TITLE_TOP: u32 = 10;
-
-/// Draws the title, centred, wrapped onto lines that keep clear of the edges; returns the
-/// height it takes.
-fn draw_title<DB: DrawingBackend>(
-    canvas: &DrawingArea<DB, Shift>,
-    title: &str,
-) -> Result<u32, DrawingAreaErrorKind<DB::ErrorType>> {
-    let width = WIDTH - 60;
-    let size = fitting_size(canvas, title, &TITLE_SIZES[..2], width)?;
-    let lines = if canvas.estimate_text_size(title, &text(size))?.0 <= width {
-        vec![title.to_string()]
-    } else {
-        wrap_title(canvas, title, TITLE_SIZES[1], width)?
-    };
-    let size = if lines.len() == 1 { size } else { TITLE_SIZES[1] };
-    let style = text(size).pos(Pos::new(HPos::Center, VPos::Top));
-    let line_h = size + 6;
-    for (i, l) in lines.iter().enumerate() {
-        canvas.draw_text(l, &style, ((WIDTH / 2) as i32, (TITLE_TOP + i as u32 * line_h) as i32))?;
-    }
-    Ok(TITLE_TOP + lines.len() as u32 * line_h + 4)
-}
-
 fn draw<DB: DrawingBackend>(
     canvas: DrawingArea<DB, Shift>,
     title: &str,
@@ -693,89 +485,4 @@ pub fn write_figure_boxes(dir: &Path, stem: &str, title: &str, panels: &[Panel])
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A PNG write that failed (a full disk) named no file and left `.figure.tmpPID.png`
-    /// behind: here the final rename fails, as a folder holds the PNG's name.
-    #[test]
-    fn a_failed_figure_write_names_the_file_and_leaves_no_temporary() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir_all(dir.path().join("figure.png/taken")).unwrap();
-        let series = Series { label: "z".into(), points: vec![(0.0, 0.0), (1.0, 1.0)], markers: false };
-        let panel = Panel { series: vec![series], ..Panel::default() };
-        let e = write_figure(dir.path(), "figure", "t", &[panel]).unwrap_err();
-        assert!(e.contains("figure.png"), "{e}");
-        let mut names: Vec<String> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        assert_eq!(names, ["figure.png", "figure.svg"], "no temporary left");
-    }
-
-    #[test]
-    fn figure_ticks_have_no_negative_zero_and_step_precision() {
-        let f = TickFormat::new(-1.0, 1.0, 8);
-        assert_eq!(f.format(-0.0), "0.0");
-        assert_eq!(f.format(-1e-17), "0.0");
-        assert_eq!(f.format(-0.5), "-0.5");
-        let f = TickFormat::new(0.0, 40.0, 10);
-        assert_eq!((f.format(5.0), f.format(-0.0)), ("5".to_string(), "0".to_string()));
-        let f = TickFormat::new(-0.0081, 0.0035, 8);
-        assert_eq!(f.format(-0.002), "-0.002");
-        assert_eq!(f.format(-0.0), "0.000");
-        let f = TickFormat::new(0.0899, 0.0901, 8);
-        assert_eq!(f.format(0.09), "0.09000");
-        let f = TickFormat::new(-2e7, 2e7, 8);
-        assert!(f.scientific && !f.format(-0.0).starts_with('-'));
-    }
-
-    #[test]
-    fn figure_levels_stay_in_view_and_a_constant_gets_the_least_span() {
-        use diveplane::output::panels::LevelLine;
-        let flat = Series { label: "zero".into(), points: vec![(0.0, 0.0), (1.0, 0.0)], markers: false };
-        let mut p = Panel { series: vec![flat], ..Panel::default() };
-        // Without a least span a constant zero gets +-1, not its rounding noise.
-        assert_eq!(bounds(&p).1, (-1.0, 1.0));
-        p.min_y_span = 0.5;
-        assert_eq!(bounds(&p).1, (-1.0, 1.0));
-        p.min_y_span = 1.0;
-        p.series[0].points = vec![(0.0, 1e-12), (1.0, -1e-12)];
-        assert_eq!(bounds(&p).1, (-0.5, 0.5));
-        // Level lines widen the axis to include them (the least span is then met).
-        p.levels = vec![LevelLine { label: "limit".into(), y: 40.0 }, LevelLine { label: "limit".into(), y: -40.0 }];
-        let (_, (y0, y1)) = bounds(&p);
-        assert!(y0 < -40.0 && y1 > 40.0, "{y0}..{y1}");
-        // One legend entry per distinct level label, after the series.
-        let labels: Vec<&str> = legend_entries(&p).iter().map(|e| e.label).collect();
-        assert_eq!(labels, ["zero", "limit"]);
-    }
-
-    /// The lowest row holding a dark pixel, for the first and the last glyph of the text.
-    fn glyph_bottoms(size: u32) -> (usize, usize) {
-        let (w, h) = (120usize, 60usize);
-        let mut buf = vec![255u8; w * h * 3];
-        {
-            let area = BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
-            area.draw_text("5    .", &text(size), (4, 4)).unwrap();
-            area.present().unwrap();
-        }
-        let dark = |x: usize, y: usize| buf[(y * w + x) * 3] < 128;
-        let cols: Vec<usize> = (0..w).filter(|&x| (0..h).any(|y| dark(x, y))).collect();
-        let (first, last) = (cols[0], cols[cols.len() - 1]);
-        let bottom = |x0: usize, x1: usize| (0..h).filter(|&y| (x0..=x1).any(|x| dark(x, y))).max().unwrap();
-        (bottom(first, first + size as usize / 3), bottom(last - 1, last))
-    }
-
-    #[test]
-    fn figure_period_sits_on_the_baseline() {
-        REGISTER.call_once(|| {
-            let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-        });
-        for size in TITLE_SIZES.into_iter().chain(CAPTION_SIZES).chain([LABEL_SIZE, LEGEND_SIZE]) {
-            let (digit, period) = glyph_bottoms(size);
-            assert_eq!(digit, period, "size {size}: '5' ends on row {digit}, '.' on row {period}");
-        }
-    }
-}
+mod tests;

@@ -70,3 +70,65 @@ fn a_failed_run_costs_the_stated_penalty() {
     assert_eq!(run_cost(&Err("diverged".into())), FAILED_RUN_COST);
     assert!((run_cost(&Ok((0.02, 0.004, 0.04))) - 2.1).abs() < 1e-12);
 }
+
+/// The newcomer's vehicle: a 2 m copy of the physical vehicle flying at 2 m/s (the
+/// derivatives are nondimensional, so its loads follow from the new length and speed), in a
+/// temporary folder with its foil table. Returns the folder and the vehicle's path.
+fn two_metre_vehicle(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("vehicles/physical.toml")).unwrap();
+    let table = root().join("vehicles/physical_foils.csv").canonicalize().unwrap();
+    let text = text
+        .replacen("length = { value = 1.282,", "length = { value = 2.0,", 1)
+        .replacen("speed = { value = 3.6,", "speed = { value = 2.0,", 1)
+        .replacen("\"physical_foils.csv\"", &format!("{:?}", table.display().to_string()), 1);
+    assert!(text.contains("length = { value = 2.0,") && text.contains("speed = { value = 2.0,"));
+    let path = dir.join("vehicle_2m.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Max depth error (m) of `law_text` in the Hs 0.5 m sea of seed `seed`, or the stop message.
+fn sea_run(law_path: &Path, law_text: &str, seed: u64) -> Result<f64, String> {
+    let mut v: toml::Value = toml::from_str(law_text).unwrap();
+    let sea: toml::Value = toml::from_str(&format!("hs_m = 0.5\ntp_s = 4.0\ngamma = 3.3\nseed = {seed}")).unwrap();
+    set_toml_path(&mut v, "sea", sea, true).unwrap();
+    let s = Scenario::from_file(law_path, v.try_into().unwrap()).map_err(|e| e.to_string())?;
+    s.run().map(|r| r.summary.max_depth_error_m).map_err(|f| f.error.to_string())
+}
+
+/// Issue 23's done-when: `tune` on the newcomer's 2 m vehicle finds gains that survive a
+/// JONSWAP sea of Hs 0.5 m. The start is Eq. (13) with its sliding surface 20 times too slow
+/// for this vehicle (lambda = 0.05 1/s): it holds depth only to 0.5-1.2 m in that sea. Tuned
+/// on seeds 1-2 with a budget of 8 evaluations, the law must keep every held-out seed (4-6)
+/// within 0.25 m of the commanded depth, 3 m below the mean surface, with no stopped run.
+#[test]
+fn tune_on_a_two_metre_vehicle_finds_gains_that_survive_a_half_metre_sea() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = two_metre_vehicle(dir.path());
+    let text = std::fs::read_to_string(root().join("scenarios/comparison/eq13.toml")).unwrap();
+    let text = text
+        .replace("\"../../vehicles/physical.toml\"", &format!("{:?}", vehicle.display().to_string()))
+        .replace("duration_s = 40.0", "duration_s = 25.0")
+        .replacen("lambda = 1.0 ", "lambda = 0.05", 1);
+    assert!(text.contains("lambda = 0.05") && text.contains("duration_s = 25.0"));
+    let law = dir.path().join("eq13_2m.toml");
+    std::fs::write(&law, &text).unwrap();
+    let spec = dir.path().join("spec.toml");
+    std::fs::write(
+        &spec,
+        "laws = [\"eq13_2m.toml\"]\nseeds = [1, 2, 4, 5, 6]\n[[condition]]\nname = \"sea_moderate\"\nsea = { hs_m = 0.5, tp_s = 4.0, gamma = 3.3 }\n[[plant]]\nname = \"nominal\"\n",
+    )
+    .unwrap();
+
+    let untuned: Vec<f64> = HELD_OUT_SEEDS.iter().map(|&s| sea_run(&law, &text, s).unwrap()).collect();
+    assert!(untuned.iter().any(|&e| e > 0.5), "the start should lose the depth: {untuned:?} m");
+
+    let t = tune(&law, &spec, 8, 1, 2).unwrap();
+    assert_eq!(t.held_out.1 .1, 0, "no held-out run may stop:\n{}", t.text);
+    assert!(t.held_out.1 .0 < t.held_out.0 .0, "held out {:?}", t.held_out);
+    let body = t.text.split_once("\n\n").unwrap().1;
+    for &seed in &HELD_OUT_SEEDS {
+        let e = sea_run(&law, body, seed).unwrap_or_else(|m| panic!("seed {seed} stopped: {m}"));
+        assert!(e < 0.25, "seed {seed}: max depth error {e} m (untuned {untuned:?} m)\n{}", t.text);
+    }
+}

@@ -87,3 +87,35 @@ fn scatter_panels_are_thinned_without_aliasing_the_grid() {
     assert!((waves / shown - 0.5).abs() < 0.02, "both grid points are shown: {waves} of {shown}");
     assert!(scatter.title.contains("1 run in 5"), "{}", scatter.title);
 }
+
+/// A seed labels a draw: summary.json neither bins it nor ranks it, lists it under `labels`,
+/// and the influence panels carry the parameters' units.
+#[test]
+fn seeds_are_categorical_in_the_summary_and_parameter_axes_have_units() {
+    let layout = Layout {
+        params: vec!["sea.seed".into(), "plant.z_w".into(), "sea.hs_m".into()],
+        metrics: vec!["max_depth_error_m".into()],
+        integer_params: vec!["sea.seed".into()],
+    };
+    // The metric rises with the seed (a spurious trend a rank would report as +1) and with Hs.
+    let rows: Vec<Row> = (0..40u64)
+        .map(|id| Row {
+            id,
+            params: vec![id as f64, 1.0 + 0.01 * (id % 7) as f64, 0.1 + 0.01 * id as f64],
+            metrics: vec![Some(0.01 * id as f64)],
+            status: Status::Ok,
+            message: String::new(),
+        })
+        .collect();
+    let summary = SweepSummary::new("seeds", &layout, &rows);
+    assert_eq!(summary.labels, ["sea.seed"]);
+    assert!(!summary.failure_rate.contains_key("sea.seed"));
+    let ranked: Vec<&str> = summary.influence["max_depth_error_m"].iter().map(|i| i.parameter.as_str()).collect();
+    assert_eq!(ranked, ["sea.hs_m", "plant.z_w"], "ranked by |Spearman|, the seed left out");
+    assert!((summary.influence["max_depth_error_m"][0].spearman - 1.0).abs() < 1e-12);
+    let json = serde_json::to_value(&summary).unwrap();
+    assert_eq!(json["labels"][0], "sea.seed");
+    let figures = summary.figure_panels(&layout, &rows);
+    let labels: Vec<&str> = figures[1].2.iter().map(|p| p.x_label.as_str()).collect();
+    assert_eq!(labels, ["sea.hs_m [m]", "plant.z_w [factor on the nominal value]"]);
+}

@@ -19,17 +19,43 @@ pub fn is_seed(parameter: &str) -> bool {
     parameter.rsplit(['.', '_']).next() == Some("seed")
 }
 
+/// The unit of a key from its suffix: (the stem, the unit), or `None` without one.
+fn unit_suffix(key: &str) -> Option<(&str, &'static str)> {
+    [
+        ("_rad_s", "rad/s"),
+        ("_m_s", "m/s"),
+        ("_m2_s", "m² s"),
+        ("_hz", "Hz"),
+        ("_deg", "deg"),
+        ("_rad", "rad"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ]
+    .into_iter()
+    .find_map(|(suffix, unit)| key.strip_suffix(suffix).map(|stem| (stem, unit)))
+}
+
 /// A metric's name as an axis label: the unit suffix of its key in brackets
 /// (`settling_time_s` is "settling time \[s\]").
 pub fn with_unit(key: &str) -> String {
-    for (suffix, unit) in
-        [("_m_s", "m/s"), ("_m2_s", "m² s"), ("_deg", "deg"), ("_rad", "rad"), ("_m", "m"), ("_s", "s")]
-    {
-        if let Some(stem) = key.strip_suffix(suffix) {
-            return format!("{} [{unit}]", stem.replace('_', " "));
-        }
+    match unit_suffix(key) {
+        Some((stem, unit)) => format!("{} [{unit}]", stem.replace('_', " ")),
+        None => key.replace('_', " "),
     }
-    key.replace('_', " ")
+}
+
+/// A sweep parameter's name as an axis label, with its unit: a `plant.*` value and a
+/// `*scale` are factors on the nominal value (runs.parquet holds the factor), a key with a
+/// unit suffix takes it (`sea.hs_m [m]`), and any other key (a gain such as
+/// `controller.k1`) is in its scenario file's unit.
+pub fn parameter_label(parameter: &str) -> String {
+    if parameter.starts_with("plant.") || parameter.starts_with("plant_") || parameter.ends_with("scale") {
+        format!("{parameter} [factor on the nominal value]")
+    } else if let Some((_, unit)) = unit_suffix(parameter) {
+        format!("{parameter} [{unit}]")
+    } else {
+        format!("{parameter} [the scenario file's unit]")
+    }
 }
 
 /// The influence figure's title, naming the seeds left out of the ranking.
@@ -111,10 +137,12 @@ pub struct SweepSummary {
     pub error: usize,
     /// Quantiles per metric.
     pub metrics: BTreeMap<String, Quantiles>,
-    /// Failure rate per parameter bin.
+    /// Failure rate per parameter bin (seeds left out: see `labels`).
     pub failure_rate: BTreeMap<String, Vec<Bin>>,
-    /// Per main metric, parameters by decreasing |Spearman|.
+    /// Per main metric, parameters by decreasing |Spearman| (seeds left out).
     pub influence: BTreeMap<String, Vec<Influence>>,
+    /// Parameters that label a draw (`sea.seed`): categorical, so neither binned nor ranked.
+    pub labels: Vec<String>,
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -241,7 +269,9 @@ impl SweepSummary {
             );
         }
         let mut failure_rate = BTreeMap::new();
-        for (p, name) in layout.params.iter().enumerate() {
+        // A seed's order means nothing: its bins and its rank correlation would read as a trend.
+        let quantities = || layout.params.iter().enumerate().filter(|(_, name)| !is_seed(name));
+        for (p, name) in quantities() {
             let values = table.param(p)?;
             let (lo, hi) =
                 values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
@@ -275,7 +305,7 @@ impl SweepSummary {
             let y: Vec<f64> = ok.iter().map(|&i| metric[i].unwrap_or(0.0)).collect();
             drop(metric);
             let mut list = Vec::with_capacity(layout.params.len());
-            for (p, name) in layout.params.iter().enumerate() {
+            for (p, name) in quantities() {
                 let values = table.param(p)?;
                 let x: Vec<f64> = ok.iter().map(|&i| values[i]).collect();
                 list.push(Influence { parameter: name.clone(), spearman: spearman(&x, &y) });
@@ -293,6 +323,7 @@ impl SweepSummary {
             metrics,
             failure_rate,
             influence,
+            labels: layout.params.iter().filter(|p| is_seed(p)).cloned().collect(),
         })
     }
 
@@ -347,9 +378,7 @@ impl SweepSummary {
                 ..Panel::default()
             });
             let stride = metric.len().div_ceil(MAX_SCATTER_POINTS).max(1) as u64;
-            // A seed is a label, not a quantity: its rank correlation with a metric means
-            // nothing, so it is never drawn as an influence.
-            for inf in self.influence.get(key).into_iter().flatten().filter(|i| !is_seed(&i.parameter)).take(2) {
+            for inf in self.influence.get(key).into_iter().flatten().take(2) {
                 let p = layout.params.iter().position(|n| *n == inf.parameter).unwrap_or(0);
                 let values = table.param(p)?;
                 let pts: Vec<(f64, f64)> = metric
@@ -362,7 +391,7 @@ impl SweepSummary {
                 let shown = if stride > 1 { format!(", 1 run in {stride}") } else { String::new() };
                 scatter.push(Panel {
                     title: format!("{key} vs {} (Spearman {:+.2}{shown})", inf.parameter, inf.spearman),
-                    x_label: inf.parameter.clone(),
+                    x_label: parameter_label(&inf.parameter),
                     y_label: with_unit(key),
                     series: vec![Series { label: "one run per marker".into(), points: pts, markers: true }],
                     ..Panel::default()
@@ -392,6 +421,13 @@ mod figure_label_tests {
         assert_eq!(with_unit("settling_time_s"), "settling time [s]");
         assert_eq!(with_unit("max_depth_error_m"), "max depth error [m]");
         assert_eq!(with_unit("max_pitch_deg"), "max pitch [deg]");
+        assert_eq!(with_unit("frequency_rad_s"), "frequency [rad/s]");
+        assert_eq!(parameter_label("plant.z_w"), "plant.z_w [factor on the nominal value]");
+        assert_eq!(parameter_label("waves.amplitude_scale"), "waves.amplitude_scale [factor on the nominal value]");
+        assert_eq!(parameter_label("sea.hs_m"), "sea.hs_m [m]");
+        assert_eq!(parameter_label("sea.tp_s"), "sea.tp_s [s]");
+        assert_eq!(parameter_label("controller.bandwidth_rad_s"), "controller.bandwidth_rad_s [rad/s]");
+        assert_eq!(parameter_label("controller.k1"), "controller.k1 [the scenario file's unit]");
         assert_eq!(histogram_title("max_camber_m", 12, 0), "max_camber_m (12 runs)");
         let t = influence_title("s", &["plant.z_w".to_string(), "sea.seed".to_string()]);
         assert!(t.ends_with("(sea.seed not ranked: a seed labels a draw, it is no quantity)"), "{t}");

@@ -319,6 +319,11 @@ pub(crate) fn tune(scenario_path: &Path, spec_path: &Path, budget: usize, seed: 
         held_tuned.1
     );
     let mut out = tuned.clone();
+    // The tuned gains are set for this vehicle: record its B_21, so a far one is warned.
+    if let Some(law) = scenario.closed_loop.depth_law().downcast_ref::<diveplane::control::AdaptiveSliding>() {
+        set_toml_path(&mut out, "controller.depth.set_for_b21", toml::Value::Float(law.b21()), true)
+            .map_err(anyhow::Error::msg)?;
+    }
     if let Some(d) = out.get("description").and_then(|d| d.as_str()).map(|d| format!("{d}, tuned")) {
         set_toml_path(&mut out, "description", toml::Value::String(d), true).map_err(anyhow::Error::msg)?;
     }

@@ -120,6 +120,9 @@ fn tune_on_a_two_metre_vehicle_finds_gains_that_survive_a_half_metre_sea() {
     )
     .unwrap();
 
+    // The shipped gains record the physical vehicle's B_21; this one's is 9.71 times smaller.
+    let warnings = Scenario::load(&law).unwrap().warnings;
+    assert!(warnings.iter().any(|w| w.contains("set_for_b21") && w.contains("9.710 times smaller")), "{warnings:?}");
     let untuned: Vec<f64> = HELD_OUT_SEEDS.iter().map(|&s| sea_run(&law, &text, s).unwrap()).collect();
     assert!(untuned.iter().any(|&e| e > 0.5), "the start should lose the depth: {untuned:?} m");
 
@@ -127,6 +130,7 @@ fn tune_on_a_two_metre_vehicle_finds_gains_that_survive_a_half_metre_sea() {
     assert_eq!(t.held_out.1 .1, 0, "no held-out run may stop:\n{}", t.text);
     assert!(t.held_out.1 .0 < t.held_out.0 .0, "held out {:?}", t.held_out);
     let body = t.text.split_once("\n\n").unwrap().1;
+    assert!(body.contains("set_for_b21 = 2.91"), "the tuned gains record this vehicle's B_21:\n{body}");
     for &seed in &HELD_OUT_SEEDS {
         let e = sea_run(&law, body, seed).unwrap_or_else(|m| panic!("seed {seed} stopped: {m}"));
         assert!(e < 0.25, "seed {seed}: max depth error {e} m (untuned {untuned:?} m)\n{}", t.text);

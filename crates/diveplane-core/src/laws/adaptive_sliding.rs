@@ -68,6 +68,11 @@ pub struct SlidingGains {
     /// Initial (F^_d1, F^_d2) (default 0).
     #[cfg_attr(feature = "serde", serde(default))]
     pub initial_fd: [f64; 2],
+    /// The B_21 these gains were set for (1/s^2 per m of camber), as a record: the law does
+    /// not use it, but mu, k_1 and epsilon go with 1/B_21 and L_1..L_3 with B_21, so a
+    /// scenario warns when its vehicle's B_21 is far from it.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub set_for_b21: Option<f64>,
 }
 
 #[cfg(feature = "serde")]
@@ -107,6 +112,11 @@ impl AdaptiveSlidingLaw {
         let initial = [eta[0], eta[1], eta[2], fd[0], fd[1]];
         let b21 = model.camber_vector()[1];
         Self { model, b21, gains, initial }
+    }
+
+    /// B_21, the nominal camber effectiveness on w' (1/s^2 per m of camber).
+    pub fn b21(&self) -> f64 {
+        self.b21
     }
 
     /// The gains.

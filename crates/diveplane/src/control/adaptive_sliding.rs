@@ -55,6 +55,9 @@ impl AdaptiveSliding {
         if let Some(phi) = gains.boundary_layer {
             crate::param::positive("boundary_layer_m_s", phi)?;
         }
+        if let Some(b) = gains.set_for_b21 {
+            crate::param::positive("set_for_b21", b)?;
+        }
         for v in gains.estimate_max.into_iter().flatten() {
             crate::param::positive("estimate_max", v)?;
         }

@@ -246,6 +246,9 @@ impl Scenario {
         if closed_loop.foils().is_some() {
             warnings.extend(crate::foils::table_speed_warning(&nominal));
         }
+        if let Some(law) = closed_loop.depth_law().downcast_ref::<crate::control::AdaptiveSliding>() {
+            warnings.extend(laws::b21_warning(law));
+        }
         if let Some(vc) = &file.vehicle_computer {
             let control = vehicle_computer::build(path, &vehicle_path, vc, &nominal, &nominal_model, initial)?;
             closed_loop =

@@ -6,6 +6,7 @@
 
 mod adaptive_predictive;
 mod adaptive_sliding;
+pub(crate) use adaptive_sliding::b21_warning;
 mod runtime;
 
 pub use combined::{CombinedSpec, DepthSpec, PitchSpec};
@@ -259,6 +260,39 @@ mod tests {
         let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/comparison")).join(scenario);
         let set: Vec<(String, String)> = set.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
         Scenario::load_with_overrides(&path, &set).map_err(|e| e.to_string())
+    }
+
+    /// Eq. (13)'s gains record the B_21 they were set for: the shipped files fly their own
+    /// vehicle unwarned, gains set for the paper vehicle's B_21 on the physical one (127 times
+    /// larger) are warned with both values, and a bad record is refused by name.
+    #[test]
+    fn gains_set_for_another_b21_are_warned() {
+        let b21_warnings = |s: &Scenario| s.warnings.iter().filter(|w| w.contains("set_for_b21")).count();
+        let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios"));
+        let mut checked = 0;
+        for dir in ["paper", "physical", "combined", "seas", "comparison", "comparison/tuned", "vehicle_computer"] {
+            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+                let path = entry.unwrap().path();
+                let text = std::fs::read_to_string(&path).unwrap_or_default();
+                if path.extension().is_some_and(|e| e == "toml") && text.contains("law = \"adaptive_sliding\"") {
+                    assert!(text.contains("set_for_b21 = "), "{} records no B_21", path.display());
+                    assert_eq!(b21_warnings(&Scenario::load(&path).unwrap()), 0, "{}", path.display());
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 20, "{checked} files");
+        let s = load("eq13.toml", &[("controller.depth.set_for_b21", "0.22265")]).unwrap();
+        let w: Vec<&String> = s.warnings.iter().filter(|w| w.contains("set_for_b21")).collect();
+        assert_eq!(w.len(), 1, "{:?}", s.warnings);
+        assert!(w[0].contains("B_21 = 0.22265") && w[0].contains("28.29497") && w[0].contains("127.08"), "{}", w[0]);
+        assert!(w[0].contains("diveplane tune"), "{}", w[0]);
+        // Within a factor of 2 (the +-25 % plants, say) nothing is said.
+        assert_eq!(b21_warnings(&load("eq13.toml", &[("controller.depth.set_for_b21", "20.0")]).unwrap()), 0);
+        for bad in ["-1.0", "0.0", "nan"] {
+            let e = load("eq13.toml", &[("controller.depth.set_for_b21", bad)]).unwrap_err();
+            assert!(e.contains("set_for_b21") && !e.contains('\n'), "{bad}: {e}");
+        }
     }
 
     /// A PID bandwidth of 1e20 rad/s once hung in nalgebra's uncapped Schur iteration

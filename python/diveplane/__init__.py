@@ -13,18 +13,21 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
 
 from ._native import TIMESERIES_COLUMNS, DiveplaneError, SimulationError, __version__
 from .analysis import Analysis, analyze
+from .closed_loop import LoopAnalysis, closed_loop
 from .scenario import RunResult, Scenario, load_scenario, run
 from .sweep import merge_shards, sweep
 
 __all__ = [
     "Analysis",
     "DiveplaneError",
+    "LoopAnalysis",
     "RunResult",
     "Scenario",
     "SimulationError",
     "TIMESERIES_COLUMNS",
     "__version__",
     "analyze",
+    "closed_loop",
     "load_scenario",
     "merge_shards",
     "run",

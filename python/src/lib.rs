@@ -6,6 +6,8 @@
 
 #![warn(missing_docs)]
 
+mod closed_loop;
+
 use diveplane::analysis::analyze_plant;
 use diveplane::config::{parse_toml, set_toml_path, ConfigError, MAX_NESTING};
 use diveplane::output::{panels, timeseries};
@@ -563,5 +565,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_dict_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_into, m)?)?;
+    m.add_function(wrap_pyfunction!(closed_loop::closed_loop_json, m)?)?;
     Ok(())
 }

@@ -63,3 +63,49 @@ def test_a_law_without_a_linear_form_is_refused_by_name(cli, repo):
     )
     assert out.returncode != 0
     assert "the depth law `dorsal_only` has no linear form" in out.stderr
+
+
+@pytest.mark.parametrize("law", LAWS)
+def test_python_closed_loop_is_the_clis_and_python_controls(cli, repo, law):
+    """``diveplane.closed_loop`` gives the CLI's loop and margins, bit for bit, and its
+    ``to_statespace()`` gives python-control the same margins."""
+    import diveplane
+
+    path = repo / "scenarios" / "comparison" / f"{law}.toml"
+    la = diveplane.closed_loop(path)
+    v = closed_loop(cli, repo, law)
+    assert la.law == v["loop"]["law"] and list(la.states) == v["loop"]["states"]
+    assert np.array_equal(la.A, np.array(v["loop"]["a"])) and np.array_equal(la.C.ravel(), v["loop"]["c"])
+    for k, x in v["margins"].items():
+        if x is None:
+            assert not np.isfinite(la.margins[k]), k
+        else:
+            assert la.margins[k] == x, k
+    assert np.array_equal(la.magnitude_db, [p["magnitude_db"] for p in v["bode"]])
+    gm, pm, _, _ = control.margin(la.to_statespace())
+    assert rel(la.margins["gain_margin"], gm) < 1e-6 and rel(la.margins["phase_margin_deg"], pm) < 1e-6
+
+
+def test_python_bode_plot_draws_the_loop(repo, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import diveplane
+
+    la = diveplane.closed_loop(repo / "scenarios" / "comparison" / "pid.toml", w_min=0.01, w_max=100.0, count=5)
+    assert la.w_rad_s[0] == pytest.approx(0.01) and la.w_rad_s[-1] == pytest.approx(100.0) and len(la.w_rad_s) == 5
+    cplt = la.bode_plot()
+    fig = cplt.figure
+    # Magnitude and phase axes, and the loop's crossovers within the plotted range.
+    assert len(fig.axes) >= 2
+    fig.savefig(tmp_path / "bode.png")
+    assert (tmp_path / "bode.png").stat().st_size > 10_000
+
+
+def test_python_closed_loop_refuses_a_nonlinear_law_and_a_bad_grid(repo):
+    import diveplane
+
+    with pytest.raises(diveplane.DiveplaneError, match="the depth law `dorsal_only` has no linear form"):
+        diveplane.closed_loop(repo / "scenarios" / "paper" / "fig3_nominal.toml")
+    with pytest.raises(diveplane.DiveplaneError, match="w_min"):
+        diveplane.closed_loop(repo / "scenarios" / "comparison" / "pid.toml", w_min=10.0, w_max=1.0)

@@ -20,7 +20,7 @@ pub(crate) fn closed_loop_json(
 ) -> PyResult<String> {
     let name = scenario.path.display().to_string();
     let failed = |e: &dyn std::fmt::Display| DiveplaneError::new_err(format!("{name}: {e}"));
-    if !(w_min > 0.0 && w_max > w_min && w_max.is_finite()) || !(2..=100_000).contains(&count) {
+    if !(w_min > 0.0 && w_max > w_min && w_max.is_finite() && (2..=100_000).contains(&count)) {
         return Err(DiveplaneError::new_err(format!(
             "{name}: a Bode grid needs 0 < w_min < w_max (finite) and 2 to 100000 points, got w_min = {w_min}, w_max = {w_max}, count = {count}"
         )));

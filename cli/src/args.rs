@@ -34,7 +34,7 @@ const SET_HELP: &str = "Override one value of the scenario file, KEY=VALUE with 
 pub enum Command {
     /// Linear analysis of a vehicle (Eq. 40-43): A, b, poles, zeros, mu1, mu2, k_p, C~.
     #[command(
-        after_help = "With --closed-loop the file is a scenario whose depth law is linear (pid, cascaded_pid, lqi): the loop L(s) broken at the camber input on the scenario's plant, its margins, sensitivity peak and Bode table.\n\nExamples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping\n  diveplane analyze scenarios/comparison/lqi.toml --closed-loop [--json]"
+        after_help = "With --closed-loop the file is a scenario whose depth law is linear (pid, cascaded_pid, lqi): the loop L(s) broken at the camber input on the scenario's plant, its margins, sensitivity peak and Bode table.\n\nExamples:\n  diveplane analyze vehicles/paper.toml\n  diveplane analyze vehicles/paper.toml --json\n  diveplane analyze vehicles/paper.toml --pitch-model --frequency-hz 10 --st-star 0.25 --mode clapping\n  diveplane analyze scenarios/comparison/lqi.toml --closed-loop [--json] [--bode out/lqi_loop]"
     )]
     Analyze {
         /// Vehicle file (with --closed-loop: scenario file).
@@ -42,6 +42,9 @@ pub enum Command {
         /// Closed-loop analysis of the scenario's linear depth law: gain and phase margins, Ms, Bode table.
         #[arg(long, conflicts_with = "pitch_model")]
         closed_loop: bool,
+        /// With --closed-loop: also draw the Bode plot of L(jw), margins marked, as DIR/bode.png and DIR/bode.svg.
+        #[arg(long, value_name = "DIR", requires = "closed_loop")]
+        bode: Option<PathBuf>,
         /// Print JSON only (with --pitch-model, the discrete model is its `pitch_model` key).
         #[arg(long)]
         json: bool,

@@ -25,7 +25,9 @@ fn main() -> ExitCode {
 
 fn dispatch(command: Command) -> anyhow::Result<()> {
     match command {
-        Command::Analyze { vehicle, closed_loop: true, json, .. } => commands::analyze::closed_loop(&vehicle, json),
+        Command::Analyze { vehicle, closed_loop: true, json, bode, .. } => {
+            commands::analyze::closed_loop(&vehicle, json, bode.as_deref())
+        }
         Command::Analyze { vehicle, json, pitch_model, frequency_hz, st_star, mode, theta_star_deg, .. } => {
             let flags = PitchFlags { pitch_model, frequency_hz, st_star, mode, theta_star_deg };
             commands::analyze::command(&vehicle, json, flags)

@@ -238,7 +238,7 @@ fn print_pitch(pitch_json: Option<serde_json::Value>) -> Result<()> {
 
 /// `analyze SCENARIO --closed-loop`: L(s) of the scenario's depth law on its plant, broken
 /// at the camber input; its margins, sensitivity peak and Bode table.
-pub fn closed_loop(scenario: &Path, as_json: bool) -> Result<()> {
+pub fn closed_loop(scenario: &Path, as_json: bool, bode_dir: Option<&Path>) -> Result<()> {
     use diveplane::analysis::closed_loop::loop_model;
     let s = super::load_scenario(scenario, &[])?;
     let plant =
@@ -246,6 +246,16 @@ pub fn closed_loop(scenario: &Path, as_json: bool) -> Result<()> {
     let l = loop_model(&plant, s.closed_loop.depth_law()).with_context(|| scenario.display().to_string())?;
     let m = l.margins().with_context(|| scenario.display().to_string())?;
     let bode = l.bode(1e-3, 1e3, 25).with_context(|| scenario.display().to_string())?;
+    if let Some(dir) = bode_dir {
+        let fine = l.bode(1e-3, 1e3, 601).with_context(|| scenario.display().to_string())?;
+        std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
+        let title =
+            format!("Loop L(jw) of {} on the plant of {}, broken at the camber input", l.law, scenario.display());
+        crate::render::write_figure(dir, "bode", &title, &bode_panels(&fine, &m))
+            .map_err(anyhow::Error::msg)
+            .with_context(|| dir.join("bode.png").display().to_string())?;
+        eprintln!("wrote {}", dir.join("bode.png").display());
+    }
     if as_json {
         let bode: Vec<serde_json::Value> = bode
             .iter()
@@ -275,4 +285,66 @@ pub fn closed_loop(scenario: &Path, as_json: bool) -> Result<()> {
         outln!("  {w:>12.4e} {db:>12.4} {deg:>12.4}");
     }
     Ok(())
+}
+
+/// The Bode plot of L(jw): |L| in dB with its 0 dB line and the phase crossover marked (the
+/// gain margin in the caption), and arg L (unwrapped, deg) with its -180 deg line and the
+/// gain crossover marked (the phase margin in the caption).
+pub fn bode_panels(
+    bode: &[(f64, f64, f64)],
+    m: &diveplane::analysis::closed_loop::Margins,
+) -> Vec<diveplane::output::panels::Panel> {
+    use diveplane::output::panels::{LevelLine, Panel, Series};
+    // arg L is in (-180, 180]: unwrap it, so the curve has no 360 deg jumps.
+    let mut phase: Vec<(f64, f64)> = Vec::with_capacity(bode.len());
+    let mut shift = 0.0;
+    for (k, &(w, _, deg)) in bode.iter().enumerate() {
+        if k > 0 {
+            let step = deg + shift - phase[k - 1].1;
+            shift -= 360.0 * (step / 360.0).round();
+        }
+        phase.push((w, deg + shift));
+    }
+    let magnitude: Vec<(f64, f64)> = bode.iter().map(|&(w, db, _)| (w, db)).collect();
+    // The -180 deg line nearest the phase at the gain crossover (or at the lowest frequency).
+    let at_crossover = |w: f64| phase.iter().min_by(|a, b| (a.0 - w).abs().total_cmp(&(b.0 - w).abs())).map(|p| p.1);
+    let reference = at_crossover(if m.gain_crossover_rad_s.is_finite() { m.gain_crossover_rad_s } else { 0.0 })
+        .map_or(-180.0, |p| -180.0 + 360.0 * ((p + 180.0) / 360.0).round());
+    // The crossovers are marked on the curves, their margins stated in the captions (a text
+    // label at a crossover near the edge would run off the plot).
+    let mut mag_series = vec![Series { label: "|L(jw)|".into(), points: magnitude, markers: false }];
+    let mut mag_title = "(a) |L(jw)|".to_string();
+    if m.phase_crossover_rad_s.is_finite() {
+        let point = (m.phase_crossover_rad_s, -20.0 * m.gain_margin.log10());
+        mag_series.push(Series { label: "phase crossover".into(), points: vec![point], markers: true });
+        mag_title += &format!(": gain margin {:.3} at {:.3} rad/s", m.gain_margin, m.phase_crossover_rad_s);
+    }
+    mag_title += &format!(", Ms = {:.4}", m.sensitivity_peak);
+    let mut phase_title = "(b) arg L(jw), unwrapped".to_string();
+    let mut phase_series = vec![Series { label: "arg L(jw)".into(), points: phase, markers: false }];
+    if m.gain_crossover_rad_s.is_finite() {
+        let point = (m.gain_crossover_rad_s, reference + m.phase_margin_deg);
+        phase_series.push(Series { label: "gain crossover".into(), points: vec![point], markers: true });
+        phase_title += &format!(": phase margin {:.1} deg at {:.3} rad/s", m.phase_margin_deg, m.gain_crossover_rad_s);
+    }
+    vec![
+        Panel {
+            title: mag_title,
+            x_label: "w [rad/s]".into(),
+            y_label: "|L| [dB]".into(),
+            series: mag_series,
+            levels: vec![LevelLine { label: "0 dB".into(), y: 0.0 }],
+            log_x: true,
+            ..Panel::default()
+        },
+        Panel {
+            title: phase_title,
+            x_label: "w [rad/s]".into(),
+            y_label: "arg L [deg]".into(),
+            series: phase_series,
+            levels: vec![LevelLine { label: format!("{reference:.0} deg (-180 mod 360)"), y: reference }],
+            log_x: true,
+            ..Panel::default()
+        },
+    ]
 }

@@ -127,6 +127,17 @@ pub fn log_tick(t: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// A tick label of a log x axis at log10 value `t`: a decade as plain digits (0.001, 1,
+/// 1000), any other tick as [`log_tick`] gives it.
+pub fn decade_tick(t: f64) -> String {
+    if (t - t.round()).abs() < 1e-9 && t.abs() < 16.0 {
+        let decimals = (-t.round()).max(0.0) as usize;
+        format!("{:.*}", decimals, 10f64.powi(t.round() as i32))
+    } else {
+        log_tick(t)
+    }
+}
+
 /// The y tick labels of panel `p` over `y0..y1`.
 pub(super) fn y_tick_label(p: &Panel, fmt: &TickFormat, t: f64) -> String {
     if p.log_y {

@@ -12,7 +12,7 @@
 //! rasterized as a 2 px anti-aliased stroke taking the maximum coverage per pixel.
 
 use axes::{bounds, y_tick_label, TickFormat};
-pub use axes::{least_span, log_tick};
+pub use axes::{decade_tick, least_span, log_tick};
 use diveplane::output::panels::Panel;
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
@@ -219,23 +219,30 @@ fn legend_rows<DB: DrawingBackend>(
     Ok(rows)
 }
 
-/// The panel as drawn: on a log axis its y values (points, levels, ranges, notes) are
-/// log10 of the data's, values <= 0 dropped.
+/// The panel as drawn: on a log axis its values (points, levels, ranges, notes) are log10
+/// of the data's, values <= 0 dropped.
 fn plotted(p: &Panel) -> std::borrow::Cow<'_, Panel> {
-    if !p.log_y {
+    if !p.log_y && !p.log_x {
         return std::borrow::Cow::Borrowed(p);
     }
-    let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NAN };
+    let log = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
     let mut q = p.clone();
-    for s in &mut q.series {
-        for pt in &mut s.points {
-            pt.1 = log(pt.1);
+    if p.log_y {
+        for s in &mut q.series {
+            s.points.iter_mut().for_each(|pt| pt.1 = log(pt.1));
         }
+        q.levels.iter_mut().for_each(|l| l.y = log(l.y));
+        q.ranges.iter_mut().for_each(|r| (r.lo, r.hi) = (log(r.lo), log(r.hi)));
+        q.notes.iter_mut().for_each(|n| n.at.1 = log(n.at.1));
+        q.min_y_span = 0.0;
     }
-    q.levels.iter_mut().for_each(|l| l.y = log(l.y));
-    q.ranges.iter_mut().for_each(|r| (r.lo, r.hi) = (log(r.lo), log(r.hi)));
-    q.notes.iter_mut().for_each(|n| n.at.1 = log(n.at.1));
-    q.min_y_span = 0.0;
+    if p.log_x {
+        for s in &mut q.series {
+            s.points.iter_mut().for_each(|pt| pt.0 = log(pt.0));
+        }
+        q.ranges.iter_mut().for_each(|r| r.x = log(r.x));
+        q.notes.iter_mut().for_each(|n| n.at.0 = log(n.at.0));
+    }
     std::borrow::Cow::Owned(q)
 }
 
@@ -342,7 +349,11 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)?;
     let categorical = !p.x_categories.is_empty();
     // A categorical axis gets its names drawn below, not plotters' numeric ticks.
-    let x_format = |v: &f64| if categorical { String::new() } else { xfmt.format(*v) };
+    let x_format = |v: &f64| match (categorical, p.log_x) {
+        (true, _) => String::new(),
+        (false, true) => decade_tick(*v),
+        (false, false) => xfmt.format(*v),
+    };
     let y_format = |v: &f64| y_tick_label(p, &yfmt, *v);
     let mut mesh = chart.configure_mesh();
     mesh.x_labels(if categorical { 0 } else { X_LABELS })

@@ -83,3 +83,11 @@ fn figure_period_sits_on_the_baseline() {
         assert_eq!(digit, period, "size {size}: '5' ends on row {digit}, '.' on row {period}");
     }
 }
+
+#[test]
+fn decades_on_a_log_x_axis_read_as_plain_numbers() {
+    assert_eq!(decade_tick(-3.0), "0.001");
+    assert_eq!(decade_tick(0.0), "1");
+    assert_eq!(decade_tick(3.0), "1000");
+    assert_eq!(decade_tick(0.5), log_tick(0.5));
+}

@@ -73,6 +73,8 @@ pub struct Panel {
     pub x_categories: Vec<String>,
     /// A logarithmic y axis (values <= 0 are not drawn).
     pub log_y: bool,
+    /// A logarithmic x axis (values <= 0 are not drawn), e.g. a Bode plot's frequency.
+    pub log_x: bool,
     /// Range bars, drawn under the curves.
     pub ranges: Vec<RangeBar>,
     /// Text labels at points.

@@ -58,10 +58,9 @@ def test_ray_shards_merge_to_the_single_process_sweep(repo, cli_bench_1000, tmp_
     example = load_example()
     spec = repo / "sweeps/bench_1000.toml"
     out = tmp_path / "merged.parquet"
-    merged = example.main([str(spec), "--cpus", "2", "--shards", "5", "--out", str(out), "--check"])
-    printed = capsys.readouterr().out
-    assert "2000 runs in 5 shards on 2 local CPUs" in printed
-    assert "identical to the single-process sweep" in printed
+    # (The example's --check would run the single-process sweep once more; the test does it below.)
+    merged = example.main([str(spec), "--cpus", "2", "--shards", "5", "--out", str(out)])
+    assert "2000 runs in 5 shards on 2 local CPUs" in capsys.readouterr().out
 
     single = diveplane.sweep(spec, threads=2)
     assert merged.num_rows == single.num_rows == 2000

@@ -499,3 +499,35 @@ fn without_a_terminal_the_sweep_prints_progress_lines() {
     assert!(bad.status.success(), "{err}");
     assert!(err.contains("DIVEPLANE_PROGRESS_INTERVAL_S=\"often\" is not a positive number of seconds"), "{err}");
 }
+
+/// `paper` without a terminal prints progress lines naming its section, and ends with each
+/// section's time. It runs here on a repository of two paper scenarios (the other sections'
+/// defaults are absent, so they are skipped), so it takes a second, not `paper`'s minutes.
+#[test]
+fn without_a_terminal_paper_prints_progress_lines_naming_its_section() {
+    let dir = common::tempdir();
+    let scenarios = dir.path().join("scenarios/paper");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    let vehicles = common::root().join("vehicles").canonicalize().unwrap();
+    for name in ["fig3_nominal.toml", "fig3_slow.toml"] {
+        let text = std::fs::read_to_string(common::root().join("scenarios/paper").join(name)).unwrap();
+        let text = text.replace("\"../../vehicles/", &format!("\"{}/", vehicles.display()));
+        std::fs::write(scenarios.join(name), text).unwrap();
+    }
+    let run = common::output_within(
+        common::command()
+            .args(["paper", "--out", "out"])
+            .current_dir(dir.path())
+            .env("DIVEPLANE_PROGRESS_INTERVAL_S", "0.02"),
+        "paper with progress",
+    );
+    let err = common::stderr(&run);
+    assert!(run.status.success(), "{err}");
+    let lines: Vec<&str> =
+        err.lines().filter(|l| l.starts_with("progress: paper, section 1 of 2: paper scenarios: ")).collect();
+    assert!(lines.len() >= 2, "progress lines every 0.02 s:\n{err}");
+    assert!(lines.iter().all(|l| l.contains("/2 runs") && l.ends_with(" elapsed")), "{err}");
+    let timing = err.lines().find(|l| l.starts_with("paper took ")).unwrap_or_else(|| panic!("{err}"));
+    assert!(timing.contains(": paper scenarios ") && timing.contains(", report "), "{timing}");
+    assert!(dir.path().join("out/report.md").exists());
+}

@@ -156,6 +156,22 @@ pub enum Command {
         /// Scenario file.
         scenario: PathBuf,
     },
+    /// Write an FMI 2.0 co-simulation FMU of a scenario's vehicle (plant with its actuators,
+    /// foils and disturbance), or with --controller of its sampled depth law (docs/fmu.md).
+    #[command(
+        after_help = "Example:\n  diveplane export-fmu scenarios/physical/fig6_waves.toml --out fig6.fmu\n\nThe FMU's shared library is target/<profile>/libdiveplane_fmu.so, built with the CLI (or set DIVEPLANE_FMU_LIB)."
+    )]
+    ExportFmu {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// The .fmu file to write (replaced if present).
+        #[arg(long)]
+        out: PathBuf,
+        /// Export the scenario's depth law as a controller FMU (needs [vehicle_computer] with
+        /// sensors = "ideal") instead of the plant.
+        #[arg(long)]
+        controller: bool,
+    },
     /// Write a dorsal-only scenario's autopilot as an image for the vehicle computer's C
     /// interface (crates/diveplane-ffi, docs/autopilot.md).
     #[command(

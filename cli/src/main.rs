@@ -42,6 +42,7 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
             commands::calibrate::command(&scenario, target_camber_mm, &set)
         }
         Command::ExportModel { scenario } => commands::export_model::command(&scenario),
+        Command::ExportFmu { scenario, out, controller } => commands::export_fmu::command(&scenario, &out, controller),
         Command::ExportAutopilot { scenario, out, period_s, set } => {
             commands::export_autopilot::command(&scenario, &out, period_s, &set)
         }

@@ -5,6 +5,7 @@ pub mod analyze;
 pub mod calibrate;
 pub mod compare;
 pub mod export_autopilot;
+pub mod export_fmu;
 pub mod export_model;
 pub mod paper;
 pub mod run;

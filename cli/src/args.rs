@@ -167,7 +167,7 @@ pub enum Command {
         /// The .fmu file to write (replaced if present).
         #[arg(long)]
         out: PathBuf,
-        /// Export the scenario's depth law as a controller FMU (needs [vehicle_computer] with
+        /// Export the scenario's depth law as a controller FMU (needs a `[vehicle_computer]` table with
         /// sensors = "ideal") instead of the plant.
         #[arg(long)]
         controller: bool,

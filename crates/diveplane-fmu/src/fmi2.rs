@@ -581,10 +581,8 @@ pub unsafe extern "C" fn fmi2DoStep(
                 Phase::Failed => return Err("the instance failed earlier".into()),
                 _ => return Err("not initialized (call fmi2ExitInitializationMode first)".into()),
             }
+            // A refused step changes nothing; a plant that diverged refuses every later step.
             if let Err(e) = i.model.do_step(currentCommunicationPoint, communicationStepSize) {
-                if e.starts_with("diverged") || e.contains("stopped earlier") || e.contains("not finite") {
-                    i.phase = Phase::Failed;
-                }
                 return Ok(i.error(&format!("fmi2DoStep: {e}")));
             }
             Ok(fmi2OK)

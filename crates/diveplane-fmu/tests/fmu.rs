@@ -303,11 +303,10 @@ fn scenarios_the_fmus_cannot_represent_are_refused_naming_the_field() {
     assert!(e.starts_with("vehicle_computer.delay_samples = 1:"), "{e}");
     let mut pitch = ideal.to_vec();
     pitch.push(("vehicle_computer.period_s", "0.02"));
+    pitch.push(("command.governor.enabled", "false"));
     let e = err("scenarios/physical/pitch_setpoint.toml", Role::Controller, &pitch);
-    assert!(e.contains("controller.pitch.law = \"adaptive_predictive\"") || e.starts_with("command.governor"), "{e}");
-    for e in [e] {
-        assert!(!e.contains('\n'));
-    }
+    assert!(e.starts_with("controller.pitch.law = \"adaptive_predictive\":"), "{e}");
+    assert!(!e.contains('\n'));
     // What they do represent.
     assert!(build("crates/diveplane-fmu/tests_py/closed_loop.toml", Role::Controller, &[]).is_ok());
     assert!(build("scenarios/vehicle_computer/eq13.toml", Role::Plant, &[]).is_ok());
@@ -340,4 +339,25 @@ fn the_same_scenario_gives_the_same_guid_and_description() {
     assert!(x.contains("description=\"a &lt;b&gt; &amp; &quot;c&quot;\""));
     assert!(x.contains("stopTime=\"40.0\""));
     assert!(x.contains("<Real unit=\"1\" start=\"0.107\"/>"), "the Strouhal inputs start at St*");
+}
+
+#[test]
+fn a_plant_that_diverges_says_why_and_refuses_to_go_on() {
+    // A camber command no fin gives, on the paper's ideal actuator: the pitch runs away.
+    let log = Log::default();
+    let cb = callbacks(&log);
+    let (dir, guid) = unpack(&root().join("scenarios/paper/fig3_nominal.toml"), Role::Plant);
+    let c = instantiate(dir.path(), &guid, &cb);
+    initialise(c, 40.0);
+    let vr = [plant::vr::CAMBER_CMD];
+    assert_eq!(unsafe { fmi2SetReal(c, vr.as_ptr(), 1, [5.0].as_ptr()) }, fmi2OK);
+    let failed = (0..400).position(|k| unsafe { fmi2DoStep(c, k as f64 * 0.1, 0.1, 1) } != fmi2OK);
+    let k = failed.expect("diverges within 40 s");
+    let message = log.lock().unwrap().pop().unwrap().1;
+    assert!(message.contains("diverged") && message.contains("theta_max"), "{message}");
+    assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.1, 0.1, 1) }, fmi2Error);
+    assert!(log.lock().unwrap().pop().unwrap().1.contains("stopped earlier"));
+    // The state it reached can still be read.
+    assert!(get(c, &STATE).iter().all(|v| v.is_finite()));
+    unsafe { fmi2FreeInstance(c) };
 }

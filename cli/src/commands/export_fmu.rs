@@ -76,8 +76,21 @@ fn tempdir_for(guid: &str) -> Result<PathBuf> {
     Ok(dir)
 }
 
-/// Writes `files` as a zip archive to `out`.
+/// Writes `files` as a zip archive to `out`, atomically (a sibling file renamed over it).
 pub fn write_zip(out: &Path, files: &[(String, Vec<u8>)]) -> Result<()> {
+    let mut partial = out.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let written = write_zip_to(&partial, files).and_then(|()| {
+        std::fs::rename(&partial, out).with_context(|| format!("renaming {} to {}", partial.display(), out.display()))
+    });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    written
+}
+
+fn write_zip_to(out: &Path, files: &[(String, Vec<u8>)]) -> Result<()> {
     let file = std::fs::File::create(out).with_context(|| format!("writing {}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     for (name, bytes) in files {

@@ -659,6 +659,3 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> fmi2Status {
     unsafe { unsupported(c, "fmi2GetStringStatus") }
 }
-
-/// The unused status codes, named so that the importer's constants are all here.
-pub const UNUSED_STATUSES: [fmi2Status; 2] = [fmi2Discard, fmi2Fatal];

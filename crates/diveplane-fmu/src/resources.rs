@@ -136,7 +136,7 @@ pub fn read_role(files: &[ResourceFile]) -> Result<Role, String> {
 }
 
 /// Loads the FMU's scenario from its resources folder `dir`, checking that the folder's
-/// content has the GUID `expected`. Gives the role, the scenario and its warnings' count.
+/// content has the GUID `expected`. Gives the role and the scenario.
 pub fn load(dir: &Path, expected: &str) -> Result<(Role, Scenario), String> {
     let files = read_dir(dir)?;
     let role = read_role(&files)?;

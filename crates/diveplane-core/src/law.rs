@@ -43,6 +43,12 @@ pub enum LawError {
         /// Which one.
         what: &'static str,
     },
+    /// A law that keeps its own account of what went wrong (e.g. one written in another
+    /// language, whose exception its host holds) could not be evaluated.
+    Failed {
+        /// The law's name.
+        law: &'static str,
+    },
 }
 
 impl fmt::Display for LawError {
@@ -56,6 +62,7 @@ impl fmt::Display for LawError {
                 )
             }
             Self::NonFinite { what } => write!(f, "{what} is not a finite number"),
+            Self::Failed { law } => write!(f, "the law {law} could not be evaluated"),
         }
     }
 }
@@ -169,6 +176,11 @@ pub trait PitchLaw {
     }
     /// Cycle k: takes theta~(k) = theta - theta* (rad) and asks for St~(k).
     fn cycle(&mut self, theta_err: f64) -> PitchRequest;
+    /// [`PitchLaw::cycle`] for a law that can fail (the loop calls this one): an error
+    /// stops the run at the cycle. The default never fails.
+    fn try_cycle(&mut self, theta_err: f64) -> Result<PitchRequest, LawError> {
+        Ok(self.cycle(theta_err))
+    }
     /// The St~(k) actually applied after the foils' limits (for the law's history).
     fn applied(&mut self, _st_deviation: [f64; 2]) {}
     /// The components of the law's parameter estimate (at most [`MAX_ESTIMATES`]), logged

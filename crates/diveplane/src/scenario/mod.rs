@@ -15,7 +15,7 @@ pub use disturbance::DisturbanceList;
 pub use file::*;
 pub use laws::{
     CascadedPidSpec, CombinedSpec, ControllerSpec, DepthSpec, DorsalOnlySpec, PidSpec, PitchSpec, ScenarioDepthLaw,
-    ScenarioPitchLaw, SceneLaw, SwitchingSpec,
+    ScenarioPitchLaw, SceneLaw, ScenePitchLaw, SwitchingSpec,
 };
 pub use metrics::{ActuatorMetrics, CombinedMetrics, SampleMetrics, Summary, VehicleComputerMetrics};
 pub use run::{PlantSample, RunFailure, RunResult};
@@ -417,6 +417,58 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+
+    /// The scenario with its depth law, its pitch law or both replaced by laws from outside
+    /// the file (e.g. written in Python): the same plant, command, actuators, disturbances,
+    /// foils, sampling and integrator. A reference governor, whose camber-response table
+    /// belongs to the law, is designed again on the new laws (its probe runs call them).
+    ///
+    /// Refused for a scenario flown by a vehicle computer (which holds the file's law), and
+    /// a pitch law for a scenario without foils.
+    pub fn with_laws(
+        &self,
+        depth: Option<ScenarioDepthLaw>,
+        pitch: Option<ScenarioPitchLaw>,
+    ) -> Result<Self, ConfigError> {
+        let path = self.path.as_path();
+        if self.closed_loop.is_sampled() {
+            return Err(ConfigError::invalid(
+                path,
+                "vehicle_computer",
+                "a law from outside the file cannot fly a vehicle computer (it runs the file's law); remove [vehicle_computer]",
+            ));
+        }
+        if pitch.is_some() && self.closed_loop.foils().is_none() {
+            return Err(ConfigError::invalid(
+                path,
+                "controller",
+                "a pitch law flies the caudal foils, and this scenario has none: use one with kind = \"combined\" and [foils]",
+            ));
+        }
+        let mut l = self.closed_loop.clone().without_governor().map_err(|e| control_error(path, "controller", e))?;
+        if let Some(d) = depth {
+            l = l.with_depth_law(d).map_err(|e| control_error(path, "controller", e))?;
+        }
+        if let Some(p) = pitch {
+            l = l.with_pitch_law(p);
+        }
+        if let Some(f) = l.foils().filter(|_| crate::control::PitchLaw::is_active(l.pitch_law())) {
+            let cycles = self.sampling.t_end * f.frequency_hz();
+            if cycles > MAX_STEPS {
+                return Err(ConfigError::invalid(
+                    path,
+                    "foils.frequency_hz",
+                    format!("flap cycles (duration x frequency): {cycles:.3e}, above the limit of {MAX_STEPS:.0e} (shorten the run or coarsen it)"),
+                ));
+            }
+        }
+        if let Some(g) = Self::governor(path, &self.file.command, &l, &VehicleModel::new(&self.nominal))? {
+            l = l.with_governor(g).map_err(|e| control_error(path, "command.governor", e))?;
+        }
+        let mut s = self.clone();
+        s.closed_loop = l;
+        Ok(s)
     }
 
     /// The target depth z* (m).

@@ -10,7 +10,7 @@ mod runtime;
 
 pub use combined::{CombinedSpec, DepthSpec, PitchSpec};
 pub use dorsal_only::{DorsalOnlySpec, SwitchingSpec};
-pub use runtime::{ScenarioDepthLaw, ScenarioPitchLaw, SceneLaw};
+pub use runtime::{ScenarioDepthLaw, ScenarioPitchLaw, SceneLaw, ScenePitchLaw};
 
 use super::file::ScenarioFile;
 use crate::analysis::LinearAnalysis;

@@ -1,6 +1,7 @@
 //! The laws of a scenario's loop, one type per role so that the loop has a single static
 //! type: any depth law behind a pointer (one virtual call per evaluation, against the law's
-//! own hundreds of operations), and the two pitch laws of the combined controller.
+//! own hundreds of operations), and the two pitch laws of the combined controller or any
+//! other behind a pointer (a law plugged in from outside, e.g. from Python).
 
 use crate::control::{
     AdaptivePredictive, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, LawError, PitchLaw, PitchRequest,
@@ -70,6 +71,25 @@ impl DepthLaw for ScenarioDepthLaw {
     }
 }
 
+/// A pitch law as a scenario's loop may hold one from outside the file: any [`PitchLaw`]
+/// behind a pointer.
+pub trait ScenePitchLaw: PitchLaw + Debug + Send + Sync {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn ScenePitchLaw>;
+}
+
+impl<T: PitchLaw + Clone + Debug + Send + Sync + 'static> ScenePitchLaw for T {
+    fn clone_box(&self) -> Box<dyn ScenePitchLaw> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn ScenePitchLaw> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
 /// A pitch law named by a scenario.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)] // one per loop
@@ -78,6 +98,8 @@ pub enum ScenarioPitchLaw {
     Held(HeldFoils),
     /// Eq. (34)-(38).
     AdaptivePredictive(AdaptivePredictive),
+    /// A law plugged in from outside the scenario file ([`crate::scenario::Scenario::with_laws`]).
+    Custom(Box<dyn ScenePitchLaw>),
 }
 
 impl PitchLaw for ScenarioPitchLaw {
@@ -85,36 +107,49 @@ impl PitchLaw for ScenarioPitchLaw {
         match self {
             Self::Held(l) => l.name(),
             Self::AdaptivePredictive(l) => l.name(),
+            Self::Custom(l) => l.name(),
         }
     }
     fn is_active(&self) -> bool {
         match self {
             Self::Held(l) => l.is_active(),
             Self::AdaptivePredictive(l) => l.is_active(),
+            Self::Custom(l) => l.is_active(),
         }
     }
     fn cycle(&mut self, theta_err: f64) -> PitchRequest {
         match self {
             Self::Held(l) => l.cycle(theta_err),
             Self::AdaptivePredictive(l) => l.cycle(theta_err),
+            Self::Custom(l) => l.cycle(theta_err),
+        }
+    }
+    fn try_cycle(&mut self, theta_err: f64) -> Result<PitchRequest, LawError> {
+        match self {
+            Self::Held(l) => l.try_cycle(theta_err),
+            Self::AdaptivePredictive(l) => l.try_cycle(theta_err),
+            Self::Custom(l) => l.try_cycle(theta_err),
         }
     }
     fn applied(&mut self, st_deviation: [f64; 2]) {
         match self {
             Self::Held(l) => l.applied(st_deviation),
             Self::AdaptivePredictive(l) => l.applied(st_deviation),
+            Self::Custom(l) => l.applied(st_deviation),
         }
     }
     fn estimates(&self) -> &'static [Diagnostic] {
         match self {
             Self::Held(l) => l.estimates(),
             Self::AdaptivePredictive(l) => l.estimates(),
+            Self::Custom(l) => l.estimates(),
         }
     }
     fn estimate_values(&self, out: &mut [f64]) {
         match self {
             Self::Held(l) => l.estimate_values(out),
             Self::AdaptivePredictive(l) => l.estimate_values(out),
+            Self::Custom(l) => l.estimate_values(out),
         }
     }
 }

@@ -35,7 +35,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> Monitored<MAX_STATES> for ClosedL
         // Events within a hair of each other are one event, so no sliver step separates them.
         let due = |te: f64| te <= t + 1e-9 * t.abs().max(1.0);
         if self.next_cycle().is_some_and(due) {
-            self.flap_cycle(t, x);
+            self.flap_cycle(t, x)?;
         }
         // After the flap cycle, so that the law sees the Strouhal numbers of the new cycle.
         if self.computer.as_ref().is_some_and(|c| due(c.next_tick())) {
@@ -57,13 +57,13 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         Some(self.cycles.next as f64 * foils.period())
     }
 
-    fn flap_cycle(&mut self, t: f64, x: &LoopState) {
+    fn flap_cycle(&mut self, t: f64, x: &LoopState) -> Result<(), ControlError> {
         // On a vehicle computer the pitch law sees the latest estimate.
         let theta = self.computer.as_ref().and_then(|c| c.estimate).map_or(x[3], |e| e.x[3]);
         let theta_err = theta - self.setpoint.at(t);
-        let Some(foils) = &self.foils else { return };
+        let Some(foils) = &self.foils else { return Ok(()) };
         let st_star = foils.st_star();
-        let req = self.pitch.cycle(theta_err);
+        let req = self.pitch.try_cycle(theta_err)?;
         let limited = req.st_deviation.map(|r| foils.limit(st_star + r));
         let st = limited.map(|(s, _, _)| s);
         let clipped = limited.iter().any(|l| l.2);
@@ -84,5 +84,6 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             estimate,
         });
         self.cycles.next += 1;
+        Ok(())
     }
 }

@@ -248,6 +248,27 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         self.computer.as_ref().map(|c| c.period)
     }
 
+    /// Replaces the depth law by another of the same type (a scenario's loop holds any law
+    /// behind a pointer), its own states laid out anew. Refused on a loop closed by a vehicle
+    /// computer, which holds its own copy of the law.
+    pub fn with_depth_law(mut self, depth: D) -> Result<Self, ControlError> {
+        if self.computer.is_some() {
+            return Err(ControlError::LawInterface {
+                reason: "the loop is closed by a vehicle computer, which holds its own copy of the law".into(),
+            });
+        }
+        self.depth = depth;
+        self.relayout()?;
+        Ok(self)
+    }
+
+    /// The loop without its reference governor (the command as generated).
+    pub fn without_governor(mut self) -> Result<Self, ControlError> {
+        self.governor = None;
+        self.relayout()?;
+        Ok(self)
+    }
+
     /// Replaces the camber actuator.
     pub fn with_camber_actuator(mut self, camber: CamberActuator) -> Result<Self, ControlError> {
         self.camber = camber;

@@ -9,16 +9,19 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
     >>> s = diveplane.load_scenario("scenarios/paper/fig3_nominal.toml")
     >>> r = diveplane.run(s.with_({"controller.k1": 2.0}))
     >>> r.summary["max_camber_mm"], r["z_m"][-1]
+    >>> diveplane.run(s, depth_law=lambda inp: -0.05 * (inp.z - inp.y_r))   # a law in Python
 """
 
-from ._native import TIMESERIES_COLUMNS, DiveplaneError, SimulationError, __version__
+from ._native import TIMESERIES_COLUMNS, DepthInput, DiveplaneError, PitchInput, SimulationError, __version__
 from .analysis import Analysis, analyze
 from .scenario import RunResult, Scenario, load_scenario, run
 from .sweep import merge_shards, sweep
 
 __all__ = [
     "Analysis",
+    "DepthInput",
     "DiveplaneError",
+    "PitchInput",
     "RunResult",
     "Scenario",
     "SimulationError",

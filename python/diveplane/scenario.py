@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import os
-import tomllib
+import sys
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -13,6 +13,11 @@ import numpy as np
 
 from . import _native
 from ._native import DiveplaneError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # the same parser, before it joined the standard library
+    import tomli as tomllib
 
 
 class Scenario:
@@ -106,9 +111,14 @@ class Scenario:
         """The paper figure the scenario is drawn as: ``fig3`` ... ``fig6`` or ``combined``."""
         return self._native.figure_layout
 
-    def run(self) -> "RunResult":
-        """Simulates the scenario (see :func:`run`)."""
-        return RunResult(self._native.run(), self)
+    def run(self, depth_law: Any = None, pitch_law: Any = None) -> "RunResult":
+        """Simulates the scenario, optionally with laws written in Python (see :func:`run`)."""
+        try:
+            native = self._native.run(depth_law, pitch_law)
+        except DiveplaneError as e:
+            _attach_partial(e)
+            raise
+        return RunResult(native, self)
 
     def __repr__(self) -> str:
         return repr(self._native)
@@ -129,19 +139,65 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     return Scenario.load(path)
 
 
-def run(scenario: Scenario | str | os.PathLike) -> "RunResult":
+def run(scenario: Scenario | str | os.PathLike, depth_law: Any = None, pitch_law: Any = None) -> "RunResult":
     """Simulates a scenario (or a scenario file) with the GIL released.
 
+    ``depth_law`` and ``pitch_law`` replace the scenario's laws by laws written in Python
+    (docs/python.md, "Laws written in Python"), in the same closed loop, with the same
+    actuators, foils and disturbances. A depth law is an object with ``command(inp)``
+    (or a function of ``inp``, a :class:`DepthInput`) returning the camber delta (m), or
+    ``(delta, aux_rates)`` for a law that names its own states in ``aux_names``; a pitch
+    law has ``cycle(inp)`` (a :class:`PitchInput`, once per flap cycle) returning the two
+    foils' Strouhal deviations ``(st1, st2)``. The loop calls them with the GIL held.
+
     Raises :class:`SimulationError` if the run stops early (divergence, a law that
-    cannot be evaluated), with the time and state in the message.
+    cannot be evaluated, a Python law that raised), with the time in the message and the
+    samples up to the stop in ``err.partial``; a Python law's exception is its
+    ``__cause__``. A Python law that returns a non-number, a non-finite number or the
+    wrong shape raises :class:`DiveplaneError` naming the law and the time.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    return scenario.run()
+    return scenario.run(depth_law=depth_law, pitch_law=pitch_law)
+
+
+def _columns(raw) -> dict[str, np.ndarray]:
+    """Column-major little-endian f64 (names, rows, bytes) as a dict of numpy arrays."""
+    names, n, data = raw
+    table = np.frombuffer(data, dtype="<f8").reshape(len(names), n)
+    return {name: table[i] for i, name in enumerate(names)}
+
+
+def _cycle_columns(raw) -> dict[str, np.ndarray]:
+    """The ``cycles.csv`` columns: ``k`` as int64 and ``clipped`` as bool, a missing
+    prediction error (cycle 0) as NaN, the rest float64."""
+    cols = _columns(raw)
+    out: dict[str, np.ndarray] = {}
+    for name, v in cols.items():
+        if name == "k":
+            v = v.astype(np.int64)
+        elif name == "clipped":
+            v = v != 0.0
+        out[name] = v
+    return out
+
+
+def _attach_partial(e: BaseException) -> None:
+    """Gives a stopped run's exception its record as numpy arrays: ``partial`` (the
+    ``timeseries.csv`` columns up to the stop) and ``cycles`` (the flap cycles run)."""
+    raw = getattr(e, "_partial", None)
+    if raw is not None:
+        e.partial = _columns(raw)
+        del e._partial
+    raw = getattr(e, "_cycles", None)
+    if raw is not None:
+        e.cycles = _cycle_columns(raw)
+        del e._cycles
 
 
 class RunResult:
-    """One run: the ``timeseries.csv`` columns as numpy arrays and ``summary.json`` as a dict.
+    """One run: the ``timeseries.csv`` columns as numpy arrays and ``summary.json`` as a dict;
+    :attr:`cycles` holds the ``cycles.csv`` columns (flap cycles of an active pitch law).
 
     ``result["z_m"]`` (or ``result.columns["z_m"]``) is a read-only float64 array; the names
     carry their units as in the CSV (``t_s``, ``z_m``, ``w_m_s``, ``delta_mm``, ...).
@@ -152,9 +208,9 @@ class RunResult:
     def __init__(self, native: _native.NativeRun, scenario: Scenario):
         self._native = native
         self.scenario = scenario
-        names, n, data = native.columns()
-        table = np.frombuffer(data, dtype="<f8").reshape(len(names), n)
-        self.columns: dict[str, np.ndarray] = {name: table[i] for i, name in enumerate(names)}
+        self.columns: dict[str, np.ndarray] = _columns(native.columns())
+        # One row per flap cycle of an active pitch law, as cycles.csv (empty columns otherwise).
+        self.cycles: dict[str, np.ndarray] = _cycle_columns(native.cycles())
         self.summary: dict = json.loads(native.summary_json())
         # As the CLI's summary.json: an `overrides` object only when values were changed.
         if scenario.overrides:
@@ -188,6 +244,18 @@ class RunResult:
         pd = _optional("pandas", "pandas", "RunResult.to_pandas()")
 
         return pd.DataFrame(self.columns)
+
+    def cycles_to_pandas(self):
+        """The flap cycles (:attr:`cycles`, the rows of ``cycles.csv``) as a pandas DataFrame
+        (needs pandas)."""
+        pd = _optional("pandas", "pandas", "RunResult.cycles_to_pandas()")
+
+        return pd.DataFrame(self.cycles)
+
+    def cycles_csv(self) -> bytes:
+        """The flap cycles as ``cycles.csv`` bytes, exactly as ``diveplane run`` writes them
+        (the CLI writes the file only when there is a cycle)."""
+        return self._native.cycles_csv()
 
     def timeseries_csv(self) -> bytes:
         """The run as ``timeseries.csv`` bytes, exactly as ``diveplane run`` writes them."""

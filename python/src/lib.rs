@@ -6,10 +6,16 @@
 
 #![warn(missing_docs)]
 
+mod laws;
+
 use diveplane::analysis::analyze_plant;
 use diveplane::config::{parse_toml, set_toml_path, ConfigError, MAX_NESTING};
+use diveplane::control::{DepthLaw, PitchLaw};
 use diveplane::output::{panels, timeseries};
-use diveplane::scenario::{FigureLayout, RunResult, Scenario, ScenarioFile};
+use diveplane::scenario::{
+    FigureLayout, RunFailure, RunResult, Scenario, ScenarioDepthLaw, ScenarioFile, ScenarioPitchLaw,
+};
+use diveplane::sim::{CycleLog, Sample};
 use diveplane::vehicle::{VehicleModel, VehicleParams};
 use diveplane_sweep::{Shard, SweepError, SweepOptions};
 use pyo3::create_exception;
@@ -318,14 +324,68 @@ impl NativeScenario {
         layout_name(self.scenario.file.figure.layout)
     }
 
-    /// Simulates the scenario with the GIL released.
-    fn run(&self, py: Python<'_>) -> PyResult<NativeRun> {
-        let scenario = &self.scenario;
-        let result = py.detach(|| scenario.run()).map_err(|f| {
-            SimulationError::new_err(format!("{}: the run stopped early: {}", self.path.display(), f.error))
-        })?;
-        let diagnostics = scenario.closed_loop.diagnostics();
-        Ok(NativeRun { target: scenario.target_depth(), layout: scenario.file.figure.layout, diagnostics, result })
+    /// Simulates the scenario with the GIL released, or, with a depth law or a pitch law
+    /// written in Python in place of the file's, with the GIL held (the loop calls them).
+    #[pyo3(signature = (depth_law=None, pitch_law=None))]
+    fn run(
+        &self,
+        py: Python<'_>,
+        depth_law: Option<&Bound<'_, PyAny>>,
+        pitch_law: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<NativeRun> {
+        if depth_law.is_none() && pitch_law.is_none() {
+            let scenario = &self.scenario;
+            let result = py.detach(|| scenario.run()).map_err(|f| self.stopped(py, scenario, f))?;
+            return Ok(NativeRun::new(scenario, result));
+        }
+        let depth = depth_law.map(laws::PyDepthLaw::new).transpose()?;
+        let pitch = match pitch_law {
+            None => None,
+            Some(obj) => {
+                let Some(foils) = self.scenario.closed_loop.foils() else {
+                    return Err(DiveplaneError::new_err(format!(
+                        "{}: field `controller`: a pitch law flies the caudal foils, and this scenario has none: use one with kind = \"combined\" and [foils]",
+                        self.path.display()
+                    )));
+                };
+                Some(laws::PyPitchLaw::new(obj, foils.period())?)
+            }
+        };
+        let mut slots = Vec::new();
+        if let Some(d) = &depth {
+            slots.push((format!("Python depth law {:?}", DepthLaw::name(d)), d.failure.clone()));
+        }
+        if let Some(p) = &pitch {
+            slots.push((format!("Python pitch law {:?}", PitchLaw::name(p)), p.failure.clone()));
+        }
+        let failure = |slots: &[(String, laws::FailureSlot)]| -> Option<(String, laws::Failure)> {
+            slots
+                .iter()
+                .find_map(|(who, slot)| slot.lock().unwrap_or_else(|p| p.into_inner()).take().map(|f| (who.clone(), f)))
+        };
+        let depth = depth.map(ScenarioDepthLaw::new);
+        let pitch = pitch.map(|p| ScenarioPitchLaw::Custom(Box::new(p)));
+        // Designing a reference governor runs the laws (its probe runs): a failure there is
+        // the law's, reported as such.
+        let scenario = match self.scenario.with_laws(depth, pitch) {
+            Ok(s) => s,
+            Err(e) => {
+                return Err(match failure(&slots) {
+                    Some((who, f)) => law_error(py, &self.path, &who, f, " of the reference governor's probe run"),
+                    None => config_error(e),
+                })
+            }
+        };
+        let result = scenario.run();
+        if let Some((who, f)) = failure(&slots) {
+            let err = law_error(py, &self.path, &who, f, "");
+            if let Err(stopped) = &result {
+                attach_partial(py, &err, &scenario, stopped);
+            }
+            return Err(err);
+        }
+        let result = result.map_err(|f| self.stopped(py, &scenario, f))?;
+        Ok(NativeRun::new(&scenario, result))
     }
 
     fn __repr__(&self) -> String {
@@ -336,6 +396,121 @@ impl NativeScenario {
         };
         format!("Scenario({:?} from {source})", self.scenario.file.name)
     }
+}
+
+impl NativeScenario {
+    /// The SimulationError of a run that stopped early, carrying its partial record.
+    fn stopped(&self, py: Python<'_>, scenario: &Scenario, f: RunFailure) -> PyErr {
+        let err = SimulationError::new_err(format!("{}: the run stopped early: {}", self.path.display(), f.error));
+        attach_partial(py, &err, scenario, &f);
+        err
+    }
+}
+
+/// The error of a Python law that failed: a SimulationError naming the law and the time,
+/// with the traceback in its message and the exception as its `__cause__`, for a law that
+/// raised (a KeyboardInterrupt or SystemExit is raised as it is); a DiveplaneError for one
+/// that returned something unusable.
+fn law_error(py: Python<'_>, path: &Path, who: &str, f: laws::Failure, during: &str) -> PyErr {
+    let at = format!("t = {:.6} s{during}", f.t);
+    match f.fault {
+        laws::Fault::Raised(e) => {
+            if !e.is_instance_of::<pyo3::exceptions::PyException>(py) {
+                return e;
+            }
+            let kind = e.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "exception".into());
+            let value = e.value(py);
+            // The exception keeps its traceback as the cause, and the message carries it as text.
+            if let Some(tb) = e.traceback(py) {
+                let _ = value.setattr("__traceback__", tb);
+            }
+            let text = one_line(&value.str().map(|s| s.to_string()).unwrap_or_default());
+            let traceback = py
+                .import("traceback")
+                .and_then(|m| {
+                    m.getattr("format_exception")?.call1((value.get_type(), value, value.getattr("__traceback__")?))
+                })
+                .and_then(|lines| lines.extract::<Vec<String>>())
+                .map(|lines| lines.concat())
+                .unwrap_or_default();
+            let err = SimulationError::new_err(format!(
+                "{}: the {who} raised {kind}: {text} at {at}; the run stopped there\n{}",
+                path.display(),
+                traceback.trim_end()
+            ));
+            err.set_cause(py, Some(e));
+            err
+        }
+        laws::Fault::BadValue(what) => DiveplaneError::new_err(format!("{}: the {who} {what} at {at}", path.display())),
+    }
+}
+
+/// The raw timeseries columns of `samples`: (names, samples, column-major little-endian f64).
+fn sample_columns<'py>(
+    py: Python<'py>,
+    samples: &[Sample],
+    diagnostics: &'static [diveplane::control::Diagnostic],
+    target: f64,
+) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
+    let n = samples.len();
+    let names = timeseries::columns(diagnostics);
+    let width = names.len();
+    // Column-major, written straight into the bytes object, so that each numpy column is a
+    // contiguous slice of one buffer.
+    let data = PyBytes::new_with(py, n * width * 8, |bytes| {
+        for (i, s) in samples.iter().enumerate() {
+            for (c, v) in timeseries::row(s, diagnostics.len(), target).iter().enumerate() {
+                let at = (c * n + i) * 8;
+                bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
+            }
+        }
+        Ok(())
+    })?;
+    Ok((names, n, data))
+}
+
+/// The `cycles.csv` columns of `cycles` as (names, cycles, column-major little-endian f64):
+/// k and clipped as numbers, a missing prediction error as NaN.
+fn cycle_columns<'py>(
+    py: Python<'py>,
+    cycles: &[CycleLog],
+    estimates: &'static [diveplane::control::Diagnostic],
+) -> (Vec<String>, usize, Bound<'py, PyBytes>) {
+    let m = estimates.len().min(diveplane::control::MAX_ESTIMATES);
+    let mut names: Vec<String> = timeseries::CYCLE_COLUMNS.iter().map(|c| c.to_string()).collect();
+    names.extend(estimates[..m].iter().map(|d| d.name.to_string()));
+    let n = cycles.len();
+    let mut data = vec![0.0f64; names.len() * n];
+    for (i, c) in cycles.iter().enumerate() {
+        let mut row = vec![
+            c.k as f64,
+            c.t,
+            c.theta_err,
+            c.st[0],
+            c.st[1],
+            c.tip[0],
+            c.tip[1],
+            f64::from(u8::from(c.clipped)),
+            c.prediction_error.unwrap_or(f64::NAN),
+        ];
+        row.extend_from_slice(&c.estimate[..m]);
+        for (j, v) in row.iter().enumerate() {
+            data[j * n + i] = *v;
+        }
+    }
+    (names, n, f64_bytes(py, data.into_iter()))
+}
+
+/// Puts a stopped run's record on its exception: `_partial` (the timeseries columns up to
+/// the stop) and `_cycles`, which the Python side turns into numpy arrays.
+fn attach_partial(py: Python<'_>, err: &PyErr, scenario: &Scenario, f: &RunFailure) {
+    let value = err.value(py);
+    let l = &scenario.closed_loop;
+    if let Ok(cols) = sample_columns(py, &f.partial, l.diagnostics(), scenario.target_depth()) {
+        let _ = value.setattr("_partial", cols);
+    }
+    let _ = value.setattr("_cycles", cycle_columns(py, &f.cycles, l.estimates()));
+    let _ = value.setattr("stopped_at_s", f.error.time());
 }
 
 fn layout_name(layout: FigureLayout) -> String {
@@ -358,6 +533,20 @@ struct NativeRun {
     layout: FigureLayout,
     /// The depth law's named outputs (its own CSV columns).
     diagnostics: &'static [diveplane::control::Diagnostic],
+    /// The pitch law's estimate components (cycles.csv's last columns).
+    estimates: &'static [diveplane::control::Diagnostic],
+}
+
+impl NativeRun {
+    fn new(scenario: &Scenario, result: RunResult) -> Self {
+        Self {
+            target: scenario.target_depth(),
+            layout: scenario.file.figure.layout,
+            diagnostics: scenario.closed_loop.diagnostics(),
+            estimates: scenario.closed_loop.estimates(),
+            result,
+        }
+    }
 }
 
 #[pymethods]
@@ -365,22 +554,20 @@ impl NativeRun {
     /// The `timeseries.csv` columns: (names, samples, one buffer of little-endian f64
     /// holding column after column).
     fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
-        let n = self.result.samples.len();
-        let diagnostics = self.diagnostics.len();
-        let names = timeseries::columns(self.diagnostics);
-        let width = names.len();
-        // Column-major, written straight into the bytes object, so that each numpy column
-        // is a contiguous slice of one buffer.
-        let data = PyBytes::new_with(py, n * width * 8, |bytes| {
-            for (i, s) in self.result.samples.iter().enumerate() {
-                for (c, v) in timeseries::row(s, diagnostics, self.target).iter().enumerate() {
-                    let at = (c * n + i) * 8;
-                    bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
-                }
-            }
-            Ok(())
-        })?;
-        Ok((names, n, data))
+        sample_columns(py, &self.result.samples, self.diagnostics, self.target)
+    }
+
+    /// The `cycles.csv` columns (one row per flap cycle of an active pitch law): (names,
+    /// cycles, one buffer of little-endian f64 holding column after column).
+    fn cycles<'py>(&self, py: Python<'py>) -> (Vec<String>, usize, Bound<'py, PyBytes>) {
+        cycle_columns(py, &self.result.cycles, self.estimates)
+    }
+
+    /// `cycles.csv` as `diveplane run` writes it (header only when no cycle was run).
+    fn cycles_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = timeseries::cycles_csv(&self.result.cycles, self.estimates)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     /// `summary.json` as written by `diveplane run` without `--set` (the Python side adds
@@ -560,6 +747,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<NativeScenario>()?;
     m.add_class::<NativeRun>()?;
+    m.add_class::<laws::PyDepthInput>()?;
+    m.add_class::<laws::PyPitchInput>()?;
     m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_dict_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_into, m)?)?;

@@ -2,7 +2,10 @@
 
 import json
 import subprocess
-import tomllib
+try:
+    import tomllib
+except ImportError:  # Python < 3.11: the same parser as a package
+    import tomli as tomllib
 
 import numpy as np
 import pytest

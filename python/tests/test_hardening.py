@@ -113,7 +113,10 @@ def test_seeded_fuzz_over_from_dict_and_with_never_crashes(repo, fig3):
 
 
 def test_a_bad_value_in_a_sweep_dict_names_its_field_not_a_line_of_a_hidden_file(repo):
-    import tomllib
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib
 
     d = tomllib.loads((repo / "sweeps/bench_1000.toml").read_text())
     d["samples"] = math.nan

@@ -4,7 +4,10 @@ shards, dict specs, bad options and Ctrl-C."""
 import threading
 import time
 import _thread
-import tomllib
+try:
+    import tomllib
+except ImportError:  # Python < 3.11: the same parser as a package
+    import tomli as tomllib
 
 import pyarrow.parquet as pq
 import pytest

@@ -9,7 +9,7 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
     >>> s = diveplane.load_scenario("scenarios/paper/fig3_nominal.toml")
     >>> r = diveplane.run(s.with_({"controller.k1": 2.0}))
     >>> r.summary["max_camber_mm"], r["z_m"][-1]
-    >>> diveplane.run(s, depth_law=lambda inp: -0.05 * (inp.z - inp.y_r))   # a law in Python
+    >>> r = diveplane.run(s, depth_law=MyLaw())   # a law written in Python (docs/python.md)
 """
 
 from ._native import TIMESERIES_COLUMNS, DepthInput, DiveplaneError, PitchInput, SimulationError, __version__

@@ -37,7 +37,7 @@ create_exception!(
     diveplane,
     SimulationError,
     DiveplaneError,
-    "A run that stopped early (diverged, or a law could not be evaluated); the message gives the time and the state."
+    "A run that stopped early (diverged, a law could not be evaluated, or a Python law raised); the message gives the time and the state, or the law, the time and its traceback (the exception is then the __cause__). `partial` holds the timeseries columns up to the stop, `cycles` the flap cycles run and `stopped_at_s` the time."
 );
 
 /// The file name that stands for a dict in messages, beside its base directory.

@@ -9,9 +9,10 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
     >>> s = diveplane.load_scenario("scenarios/paper/fig3_nominal.toml")
     >>> r = diveplane.run(s.with_({"controller.k1": 2.0}))
     >>> r.summary["max_camber_mm"], r["z_m"][-1]
+    >>> r = diveplane.run(s, depth_law=MyLaw())   # a law written in Python (docs/python.md)
 """
 
-from ._native import TIMESERIES_COLUMNS, DiveplaneError, SimulationError, __version__
+from ._native import TIMESERIES_COLUMNS, DepthInput, DiveplaneError, PitchInput, SimulationError, __version__
 from .analysis import Analysis, analyze
 from .closed_loop import LoopAnalysis, closed_loop
 from .scenario import RunResult, Scenario, load_scenario, run
@@ -19,8 +20,10 @@ from .sweep import merge_shards, sweep
 
 __all__ = [
     "Analysis",
+    "DepthInput",
     "DiveplaneError",
     "LoopAnalysis",
+    "PitchInput",
     "RunResult",
     "Scenario",
     "SimulationError",

@@ -109,7 +109,7 @@ def without_overrides(summary: dict) -> dict:
 def test_notebooks_are_committed_without_outputs():
     nbformat = need("nbformat")
     names = [p.name for p in NOTEBOOKS]
-    assert names == ["fig3.ipynb", "monte_carlo.ipynb", "own_vehicle_sea.ipynb"]
+    assert names == ["fig3.ipynb", "fmu_fmpy.ipynb", "monte_carlo.ipynb", "own_vehicle_sea.ipynb"]
     for path in NOTEBOOKS:
         nb = nbformat.read(path, as_version=4)
         nbformat.validate(nb)
@@ -199,3 +199,28 @@ def test_monte_carlo_notebook(cli_bench_1000, kernel_dir, tmp_path):
     cli = pq.read_table(cli_bench_1000 / "runs.parquet")
     assert table.schema.equals(cli.schema)
     assert table.equals(cli.slice(0, 200))
+
+
+def test_fmu_fmpy_notebook(cli, kernel_dir, monkeypatch):
+    need("fmpy")
+    monkeypatch.setenv("DIVEPLANE_BIN", str(cli))  # the kernel inherits it: the suite's executable
+    nb, probe, _ = execute(
+        "fmu_fmpy.ipynb",
+        probe_source("'problems': {k: list(map(str, v)) for k, v in problems.items()}, 'worst': worst, "
+                     "'zoh_dz_m': zoh_dz_m, 'rows': len(cosim), 'z_final': float(cosim['z'].iloc[-1]), "
+                     "'open_loop_rows': len(open_loop)"),
+        kernel_dir,
+    )
+    check_kernel(probe)
+    sizes = images(nb)
+    assert len(sizes) == 2 and all(w >= 600 for w, _ in sizes), sizes
+    # FMPy's validation finds nothing in either FMU, and its master ran the plant for 20 s.
+    assert probe["problems"] == {"fig6_plant.fmu": [], "fig6_law.fmu": []}
+    assert probe["open_loop_rows"] == 1001
+    # The co-simulation is the sampled loop diveplane runs: round-off (docs/fmu.md's tolerances),
+    # over the whole 40 s dive to 1 m; against the continuous-time law, the zero-order hold.
+    assert probe["rows"] == 2001
+    for name, worst in probe["worst"].items():
+        assert worst <= (1e-9 if name == "q" else 1e-10), (name, worst)
+    assert 1e-5 < probe["zoh_dz_m"] < 0.01
+    assert abs(probe["z_final"] - 1.0) < 0.05

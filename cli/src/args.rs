@@ -222,7 +222,7 @@ pub enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override, help = SET_HELP)]
         set: Vec<(String, String)>,
     },
-    /// Tune a law of the comparison (or --all of them) by the one procedure of cli/src/tune.rs, into a scenario file.
+    /// Tune a law of the comparison (or --all of them) by the one procedure of crates/diveplane/src/tuning/mod.rs, into a scenario file.
     #[command(
         after_help = "The objective, training and held-out sets and bounds are in the tuned file's header.\n\nExamples:\n  diveplane tune scenarios/comparison/pid.toml --out /tmp/pid_tuned.toml --budget 48 --seed 1\n  diveplane tune --all --spec sweeps/comparison.toml --out scenarios/comparison/tuned --budget 48 --seed 1"
     )]

@@ -5,95 +5,22 @@
 //! tune --all` writes) run beside the untuned ones.
 
 use anyhow::{Context, Result};
-use diveplane::config::{load_toml, set_toml_path};
+use diveplane::config::load_toml;
 use diveplane::scenario::{Scenario, ScenarioFile, Summary};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-/// The comparison spec (`sweeps/comparison.toml`).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Spec {
-    /// Law scenario files, relative to the spec.
-    pub laws: Vec<PathBuf>,
-    /// The same laws after `diveplane tune`, relative to the spec (default none).
-    #[serde(default)]
-    pub tuned: Vec<PathBuf>,
-    /// Seeds of the sea conditions.
-    pub seeds: Vec<u64>,
-    #[serde(rename = "condition")]
-    pub conditions: Vec<Condition>,
-    #[serde(rename = "plant")]
-    pub plants: Vec<Plant>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Condition {
-    pub name: String,
-    #[serde(default)]
-    pub waves: Option<toml::Value>,
-    #[serde(default)]
-    pub sea: Option<toml::Value>,
-}
-
-impl Condition {
-    /// The sea seeds this condition runs with: every seed for a random sea, none (one run)
-    /// for calm water, a `[waves]` wave or a regular train, which have no random phases.
-    pub(crate) fn seeds(&self, seeds: &[u64]) -> Vec<Option<u64>> {
-        let random = self.sea.as_ref().is_some_and(|s| s.get("spectrum").and_then(|k| k.as_str()) != Some("regular"));
-        if random {
-            seeds.iter().map(|&s| Some(s)).collect()
-        } else {
-            vec![None]
-        }
-    }
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Plant {
-    pub name: String,
-    #[serde(default)]
-    pub scale: Option<toml::Value>,
-}
+pub(crate) use diveplane::tuning::spec::{camber_rms, Condition, Plant, Spec};
 
 /// A law's scenario (as TOML) in condition `c` on plant `p`, with sea seed `seed`.
 pub(crate) fn variant(base: &toml::Value, c: &Condition, p: &Plant, seed: Option<u64>) -> Result<toml::Value> {
-    let mut v = base.clone();
-    let set = |v: &mut toml::Value, key: &str, value: toml::Value| {
-        set_toml_path(v, key, value, true).map_err(anyhow::Error::msg)
-    };
-    if let Some(w) = &c.waves {
-        set(&mut v, "waves", w.clone())?;
-    }
-    if let Some(s) = &c.sea {
-        set(&mut v, "sea", s.clone())?;
-        if let Some(seed) = seed {
-            set(&mut v, "sea.seed", toml::Value::Integer(seed as i64))?;
-        }
-    }
-    if let Some(scale) = &p.scale {
-        set(&mut v, "plant.scale", scale.clone())?;
-    }
-    Ok(v)
+    diveplane::tuning::spec::variant(base, c, p, seed).map_err(anyhow::Error::msg)
 }
 
-/// `f` on every job on `threads` threads; the results keep the jobs' order whatever the
-/// thread count.
+/// `f` on every job on `threads` threads, counted on the progress line; the results keep
+/// the jobs' order whatever the thread count.
 pub(crate) fn in_parallel<T: Sync, R: Send>(jobs: &[T], threads: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let chunk = jobs.len().div_ceil(threads.max(1)).max(1);
     crate::progress::count(jobs.len() as u64);
-    let f = &|job: &T| {
-        let r = f(job);
-        crate::progress::tick();
-        r
-    };
-    std::thread::scope(|scope| {
-        let handles: Vec<_> =
-            jobs.chunks(chunk).map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<_>>())).collect();
-        handles.into_iter().flat_map(|h| h.join().expect("a comparison run panicked")).collect()
-    })
+    diveplane::tuning::spec::in_parallel(jobs, threads, f, &crate::progress::tick)
 }
 
 /// One cell: a law in a condition on a plant, over seeds.
@@ -215,15 +142,6 @@ pub(crate) fn tuned_headers(spec_path: &Path) -> Result<Vec<(String, Vec<String>
         out.push((name, lines.collect()));
     }
     Ok(out)
-}
-
-/// RMS of the applied camber over a run's samples (m): the camber effort of the tuning
-/// objective and of the report.
-pub(crate) fn camber_rms(samples: &[diveplane::sim::Sample]) -> f64 {
-    if samples.is_empty() {
-        return 0.0;
-    }
-    (samples.iter().map(|s| s.delta * s.delta).sum::<f64>() / samples.len() as f64).sqrt()
 }
 
 /// (median, min, max) of `f` over the cell's runs.

@@ -9,7 +9,8 @@
 //! law of Eq. 21-38, the dorsal-only law of Eq. 44-57, and a reference governor for camber
 //! limits), [`disturbance`] (Eq. 2 and Section C), [`foils`] (Eq. 3-4), [`sim`] (integrators
 //! on a step API and the one closed loop of Fig. 2), [`scenario`] (input files and metrics)
-//! and [`output`] (CSV and figure panels).
+//! and [`output`] (CSV and figure panels); [`tuning`] is the one tuning procedure every law
+//! is tuned by.
 //!
 //! The closed loop is built from parts, so a law of your own plugs in beside the paper's:
 //!
@@ -50,6 +51,7 @@ pub mod param;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod tuning;
 pub mod vehicle;
 
 /// The types most programs need: the vehicle, the laws and their traits, the closed loop

@@ -1,10 +1,10 @@
-//! Tests of `diveplane tune` on a small spec: one calm training run and one held-out run
+//! Tests of the tuning procedure on a small spec: one calm training run and one held-out run
 //! on a +25 % plant, 8 s each, so a tuning takes a few seconds.
 
 use super::*;
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// A spec and a short copy of a comparison law in a temporary folder.
@@ -29,9 +29,9 @@ fn small(law: &str) -> (tempfile::TempDir, PathBuf, PathBuf) {
 #[test]
 fn tuning_is_deterministic_for_a_seed_and_any_thread_count() {
     let (_dir, law, spec) = small("cascaded_pid");
-    let a = tune(&law, &spec, 4, 9, 1).unwrap();
-    let b = tune(&law, &spec, 4, 9, 2).unwrap();
-    let c = tune(&law, &spec, 4, 9, 1).unwrap();
+    let a = tune(&law, &spec, &TuneOptions { budget: 4, seed: 9, threads: 1 }, &()).unwrap();
+    let b = tune(&law, &spec, &TuneOptions { budget: 4, seed: 9, threads: 2 }, &()).unwrap();
+    let c = tune(&law, &spec, &TuneOptions { budget: 4, seed: 9, threads: 1 }, &()).unwrap();
     assert_eq!(a.text, b.text);
     assert_eq!(a.text, c.text);
     assert_eq!(a.train.1.to_bits(), b.train.1.to_bits());
@@ -40,7 +40,7 @@ fn tuning_is_deterministic_for_a_seed_and_any_thread_count() {
     assert!(a.text.contains("# Vehicle: physical ("), "{}", a.text);
     assert!(a.text.contains(&format!("#   diveplane tune {} --spec {}", law.display(), spec.display())), "{}", a.text);
     // The written file is a scenario of the same law.
-    let file: diveplane::scenario::ScenarioFile = toml::from_str(&a.text).unwrap();
+    let file: ScenarioFile = toml::from_str(&a.text).unwrap();
     assert!(matches!(file.controller, ControllerSpec::CascadedPid(_)));
 }
 
@@ -49,7 +49,7 @@ fn a_tiny_budget_never_worsens_the_objective() {
     for law in ["pid", "eq13", "lqi"] {
         let (_dir, path, spec) = small(law);
         for budget in [1, 3] {
-            let t = tune(&path, &spec, budget, 5, 2).unwrap();
+            let t = tune(&path, &spec, &TuneOptions { budget, seed: 5, threads: 2 }, &()).unwrap();
             assert!(t.train.1 <= t.train.0, "{law}, budget {budget}: {:?}", t.train);
             assert!(t.train.0.is_finite() && t.train.0 < FAILED_RUN_COST, "{law}: the start point should finish");
         }
@@ -126,7 +126,7 @@ fn tune_on_a_two_metre_vehicle_finds_gains_that_survive_a_half_metre_sea() {
     let untuned: Vec<f64> = HELD_OUT_SEEDS.iter().map(|&s| sea_run(&law, &text, s).unwrap()).collect();
     assert!(untuned.iter().any(|&e| e > 0.5), "the start should lose the depth: {untuned:?} m");
 
-    let t = tune(&law, &spec, 8, 1, 2).unwrap();
+    let t = tune(&law, &spec, &TuneOptions { budget: 8, seed: 1, threads: 2 }, &()).unwrap();
     assert_eq!(t.held_out.1 .1, 0, "no held-out run may stop:\n{}", t.text);
     assert!(t.held_out.1 .0 < t.held_out.0 .0, "held out {:?}", t.held_out);
     let body = t.text.split_once("\n\n").unwrap().1;
@@ -135,4 +135,44 @@ fn tune_on_a_two_metre_vehicle_finds_gains_that_survive_a_half_metre_sea() {
         let e = sea_run(&law, body, seed).unwrap_or_else(|m| panic!("seed {seed} stopped: {m}"));
         assert!(e < 0.25, "seed {seed}: max depth error {e} m (untuned {untuned:?} m)\n{}", t.text);
     }
+}
+
+/// Counts the batches and runs a tuning reports; stops after `stop_after` runs.
+struct Counting {
+    batches: std::sync::Mutex<Vec<usize>>,
+    runs: std::sync::atomic::AtomicUsize,
+    stop_after: usize,
+}
+
+impl Progress for Counting {
+    fn batch(&self, runs: usize) {
+        self.batches.lock().unwrap().push(runs);
+    }
+    fn run_done(&self) {
+        self.runs.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    }
+    fn stopped(&self) -> bool {
+        self.runs.load(std::sync::atomic::Ordering::SeqCst) >= self.stop_after
+    }
+}
+
+#[test]
+fn progress_sees_every_run_and_a_stop_ends_the_tuning_early() {
+    let (_dir, law, spec) = small("pid");
+    let options = TuneOptions { budget: 3, seed: 2, threads: 2 };
+    let all = Counting { batches: Default::default(), runs: 0.into(), stop_after: usize::MAX };
+    let t = tune(&law, &spec, &options, &all).unwrap();
+    // Three evaluations of the one training run, then the held-out run at the start and tuned.
+    assert_eq!(*all.batches.lock().unwrap(), vec![1, 1, 1, 1, 1]);
+    assert_eq!(all.runs.load(std::sync::atomic::Ordering::SeqCst), 5);
+    assert_eq!(t.text, tune(&law, &spec, &options, &()).unwrap().text, "feedback changes nothing");
+
+    let early = Counting { batches: Default::default(), runs: 0.into(), stop_after: 1 };
+    match tune(&law, &spec, &options, &early) {
+        Err(e @ TuneError::Stopped { .. }) => {
+            assert!(e.to_string().contains("pid.toml: the tuning was stopped"), "{e}")
+        }
+        other => panic!("expected a stop, got {:?}", other.map(|t| t.train)),
+    }
+    assert_eq!(early.runs.load(std::sync::atomic::Ordering::SeqCst), 1, "no run after the stop");
 }

@@ -10,6 +10,7 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
     >>> r = diveplane.run(s.with_({"controller.k1": 2.0}))
     >>> r.summary["max_camber_mm"], r["z_m"][-1]
     >>> r = diveplane.run(s, depth_law=MyLaw())   # a law written in Python (docs/python.md)
+    >>> t = diveplane.tune("my_law.toml", budget=30)   # the procedure of `diveplane tune`
 """
 
 from ._native import TIMESERIES_COLUMNS, DepthInput, DiveplaneError, PitchInput, SimulationError, __version__
@@ -17,6 +18,7 @@ from .analysis import Analysis, analyze
 from .closed_loop import LoopAnalysis, closed_loop
 from .scenario import RunResult, Scenario, load_scenario, run
 from .sweep import merge_shards, sweep
+from .tuning import Tuned, tune
 
 __all__ = [
     "Analysis",
@@ -28,6 +30,7 @@ __all__ = [
     "Scenario",
     "SimulationError",
     "TIMESERIES_COLUMNS",
+    "Tuned",
     "__version__",
     "analyze",
     "closed_loop",
@@ -35,4 +38,5 @@ __all__ = [
     "merge_shards",
     "run",
     "sweep",
+    "tune",
 ]

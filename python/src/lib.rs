@@ -8,6 +8,7 @@
 
 mod closed_loop;
 mod laws;
+mod tuning;
 
 use diveplane::analysis::analyze_plant;
 use diveplane::config::{parse_toml, set_toml_path, ConfigError, MAX_NESTING};
@@ -662,6 +663,49 @@ fn sweep_dict_to_toml(value: &Bound<'_, PyAny>, base_dir: PathBuf) -> PyResult<S
 /// How often a running sweep looks for Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
+/// Runs `work` on a thread of its own (named after `what`) while this one, without the GIL,
+/// waits for it and checks for signals every [`SIGNAL_POLL`]: on Ctrl-C it sets `stop`, lets
+/// the work wind down (a sweep finishes the batch in flight), and re-raises.
+pub(crate) fn interruptible<R: Send + 'static>(
+    py: Python<'_>,
+    what: &str,
+    stop: &AtomicBool,
+    work: impl FnOnce() -> R + Send + 'static,
+) -> PyResult<R> {
+    let (done_tx, done_rx) = mpsc::channel();
+    let worker = std::thread::Builder::new()
+        .name(format!("diveplane-{what}"))
+        .spawn(move || {
+            // The receiver only goes away if this function has already returned.
+            let _ = done_tx.send(work());
+        })
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the {what} thread: {e}")))?;
+    // A Receiver is not Sync, so each wait takes it and hands it back.
+    let mut done_rx = done_rx;
+    let result = loop {
+        let (rx, waited) = py.detach(move || {
+            let waited = done_rx.recv_timeout(SIGNAL_POLL);
+            (done_rx, waited)
+        });
+        done_rx = rx;
+        match waited {
+            Ok(result) => break result,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    stop.store(true, Ordering::SeqCst);
+                    let _ = py.detach(|| worker.join());
+                    return Err(interrupt);
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err(format!("the {what} thread ended without a result (it panicked)")));
+            }
+        }
+    };
+    let _ = py.detach(|| worker.join());
+    Ok(result)
+}
+
 /// Runs a sweep file into `out` with the library code `diveplane sweep` uses, with the GIL
 /// released; returns its `summary.json` text. On Ctrl-C (a pending KeyboardInterrupt) the
 /// sweep stops after the batch in flight, keeping every finished batch in `out` for
@@ -696,39 +740,7 @@ fn sweep_into(
         stop: Some(stop.clone()),
         stop_after_batches: None,
     };
-    let (done_tx, done_rx) = mpsc::channel();
-    let worker = std::thread::Builder::new()
-        .name("diveplane-sweep".into())
-        .spawn(move || {
-            let result = diveplane_sweep::run(&spec, &opts);
-            // The receiver only goes away if this function has already returned.
-            let _ = done_tx.send(result);
-        })
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the sweep thread: {e}")))?;
-    // A Receiver is not Sync, so each wait takes it and hands it back.
-    let mut done_rx = done_rx;
-    let result = loop {
-        let (rx, waited) = py.detach(move || {
-            let waited = done_rx.recv_timeout(SIGNAL_POLL);
-            (done_rx, waited)
-        });
-        done_rx = rx;
-        match waited {
-            Ok(result) => break result,
-            Err(mpsc::RecvTimeoutError::Timeout) => {
-                if let Err(interrupt) = py.check_signals() {
-                    stop.store(true, Ordering::SeqCst);
-                    // Let the batch in flight finish and be written, then re-raise.
-                    let _ = py.detach(|| worker.join());
-                    return Err(interrupt);
-                }
-            }
-            Err(mpsc::RecvTimeoutError::Disconnected) => {
-                return Err(PyRuntimeError::new_err("the sweep thread ended without a result (it panicked)"));
-            }
-        }
-    };
-    let _ = py.detach(|| worker.join());
+    let result = interruptible(py, "sweep", &stop, move || diveplane_sweep::run(&spec, &opts))?;
     let summary = result.map_err(sweep_error)?;
     serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -754,5 +766,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_dict_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_into, m)?)?;
     m.add_function(wrap_pyfunction!(closed_loop::closed_loop_json, m)?)?;
+    m.add_class::<tuning::NativeTuned>()?;
+    m.add_function(wrap_pyfunction!(tuning::tune_law, m)?)?;
     Ok(())
 }

@@ -100,3 +100,20 @@ def test_bad_input_names_the_file_or_argument(small, tmp_path):
     t = diveplane.tune(law, spec=spec, budget=1)
     with pytest.raises(DiveplaneError, match="its folder"):
         t.write(tmp_path / "nowhere" / "tuned.toml")
+
+
+def test_ctrl_c_stops_a_tuning(small):
+    import _thread
+    import threading
+    import time
+
+    law, spec = small
+    # Ctrl-C in a notebook arrives as a pending KeyboardInterrupt in the main thread; the
+    # budget would otherwise take hours.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        diveplane.tune(law, spec=spec, budget=100_000, threads=2)
+    timer.join()
+    assert time.perf_counter() - t0 < 60  # a hang guard: it stops after the run in flight

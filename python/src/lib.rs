@@ -492,6 +492,8 @@ fn cycle_columns<'py>(
             c.st[1],
             c.tip[0],
             c.tip[1],
+            c.st_requested[0],
+            c.st_requested[1],
             f64::from(u8::from(c.clipped)),
             c.prediction_error.unwrap_or(f64::NAN),
         ];

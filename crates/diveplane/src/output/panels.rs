@@ -312,6 +312,17 @@ fn combined_panels(s: &[Sample], cycles: &[CycleLog], limits: &FigureLimits) -> 
         vec![series(s, "St_1", |x| x.st[0]), series(s, "St_2", |x| x.st[1])],
     );
     st.levels = limit_lines(&format!("limits 0, St_max = {}", short_number(limits.st_max)), limits.st_max, true);
+    // Where a limit clipped the law's request, the request is marked beside what the foils
+    // flew (as the camber panel draws delta_c beside delta); elsewhere they are one line.
+    for i in 0..2 {
+        let mut clipped = per_cycle(cycles, &format!("St_{} requested, clipped", i + 1), |c| {
+            (c.st_requested[i] != c.st[i]).then_some(c.st_requested[i])
+        });
+        if !clipped.points.is_empty() {
+            clipped.markers = true;
+            st.series.push(clipped);
+        }
+    }
     let mut tip = panel(
         "(e) tip travel per cycle",
         "A [m]",
@@ -513,6 +524,39 @@ mod tests {
         assert!(vehicle_computer_panels(&[], &[], 0.04).is_empty());
     }
 
+    /// A clipped request is marked beside the applied St; with no clip only the applied.
+    #[test]
+    fn the_strouhal_panel_draws_a_clipped_request() {
+        let s: Vec<Sample> =
+            (0..100).map(|i| Sample { t: i as f64 * 0.1, st: [0.5; 2], ..Sample::default() }).collect();
+        let cycles = |request: f64| -> Vec<CycleLog> {
+            (0..100)
+                .map(|k| CycleLog {
+                    k,
+                    t: k as f64 * 0.1,
+                    theta_err: 0.0,
+                    st: [request.min(0.5); 2],
+                    tip: [0.09; 2],
+                    st_requested: [request; 2],
+                    clipped: request > 0.5,
+                    prediction_error: None,
+                    estimate: [0.0; crate::control::MAX_ESTIMATES],
+                })
+                .collect()
+        };
+        let limits = FigureLimits { st_max: 0.5, a_max_m: 0.18, ..FigureLimits::default() };
+        let labels = |request: f64| -> Vec<String> {
+            let p = panels_with_limits(FigureLayout::Combined, &s, &cycles(request), &limits);
+            p.iter().find(|p| p.title.starts_with("(d)")).unwrap().series.iter().map(|x| x.label.clone()).collect()
+        };
+        assert_eq!(labels(0.7), ["St_1", "St_2", "St_1 requested, clipped", "St_2 requested, clipped"]);
+        assert_eq!(labels(0.3), ["St_1", "St_2"]);
+        let p = panels_with_limits(FigureLayout::Combined, &s, &cycles(0.7), &limits);
+        let st = p.iter().find(|p| p.title.starts_with("(d)")).unwrap();
+        assert!(st.series[2].markers && st.series[2].points.len() == 100);
+        assert!(st.series[2].points.iter().all(|&(_, y)| y == 0.7));
+    }
+
     /// The combined layout: St and A with their limit lines, the estimates as changes from
     /// the first cycle (0 there), and a zoom of a camber trace too dense to read.
     #[test]
@@ -530,6 +574,7 @@ mod tests {
                 theta_err: 0.0,
                 st: [0.25; 2],
                 tip: [0.09; 2],
+                st_requested: [0.25; 2],
                 clipped: false,
                 prediction_error: (k > 0).then_some(0.001),
                 estimate: std::array::from_fn(|i| 10.0 * i as f64 + k as f64 * 1e-3),

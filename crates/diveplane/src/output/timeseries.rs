@@ -113,8 +113,19 @@ pub fn to_csv(samples: &[Sample], diagnostics: &[Diagnostic], target_depth: f64)
 }
 
 /// The columns of `cycles.csv` before the pitch law's estimate, in order.
-pub const CYCLE_COLUMNS: [&str; 9] =
-    ["k", "t_s", "theta_err_rad", "st1_1", "st2_1", "a1_m", "a2_m", "clipped", "prediction_error_rad"];
+pub const CYCLE_COLUMNS: [&str; 11] = [
+    "k",
+    "t_s",
+    "theta_err_rad",
+    "st1_1",
+    "st2_1",
+    "a1_m",
+    "a2_m",
+    "st1_requested",
+    "st2_requested",
+    "clipped",
+    "prediction_error_rad",
+];
 
 /// `cycles.csv`: one row per flap cycle with the foil commands, the one-step prediction
 /// error (empty when k = 0) and the pitch law's `estimates` (one column each, named by it).
@@ -133,6 +144,8 @@ pub fn cycles_csv(cycles: &[CycleLog], estimates: &[Diagnostic]) -> Result<Vec<u
             shortest(c.st[1]),
             shortest(c.tip[0]),
             shortest(c.tip[1]),
+            shortest(c.st_requested[0]),
+            shortest(c.st_requested[1]),
             u8::from(c.clipped).to_string(),
             c.prediction_error.map(shortest).unwrap_or_default(),
         ];

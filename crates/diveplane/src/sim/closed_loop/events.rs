@@ -64,7 +64,8 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let Some(foils) = &self.foils else { return Ok(()) };
         let st_star = foils.st_star();
         let req = self.pitch.try_cycle(theta_err)?;
-        let limited = req.st_deviation.map(|r| foils.limit(st_star + r));
+        let st_requested = req.st_deviation.map(|r| st_star + r);
+        let limited = st_requested.map(|s| foils.limit(s));
         let st = limited.map(|(s, _, _)| s);
         let clipped = limited.iter().any(|l| l.2);
         self.pitch.applied([st[0] - st_star, st[1] - st_star]);
@@ -79,6 +80,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             theta_err,
             st,
             tip: st.map(|s| foils.tip_travel(s)),
+            st_requested,
             clipped,
             prediction_error: req.prediction_error,
             estimate,

@@ -61,6 +61,8 @@ pub struct CycleLog {
     pub st: [f64; 2],
     /// A_1, A_2 applied (m).
     pub tip: [f64; 2],
+    /// St_1, St_2 the pitch law asked for, St* + St~(k), before the foils' limits.
+    pub st_requested: [f64; 2],
     /// Whether a limit clipped the request.
     pub clipped: bool,
     /// A-priori one-step prediction error (rad), from k = 1.

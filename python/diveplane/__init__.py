@@ -16,7 +16,7 @@ dict, and plotting is a separate, optional step (:meth:`RunResult.plot`, matplot
 from ._native import TIMESERIES_COLUMNS, DepthInput, DiveplaneError, PitchInput, SimulationError, __version__
 from .analysis import Analysis, analyze
 from .closed_loop import LoopAnalysis, closed_loop
-from .scenario import RunResult, Scenario, load_scenario, run
+from .scenario import DiveplaneWarning, RunResult, Scenario, load_scenario, run
 from .sweep import merge_shards, sweep
 from .tuning import Tuned, tune
 
@@ -24,6 +24,7 @@ __all__ = [
     "Analysis",
     "DepthInput",
     "DiveplaneError",
+    "DiveplaneWarning",
     "LoopAnalysis",
     "PitchInput",
     "RunResult",

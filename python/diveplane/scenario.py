@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -13,6 +14,10 @@ import numpy as np
 
 from . import _native
 from ._native import DiveplaneError
+
+
+class DiveplaneWarning(UserWarning):
+    """A scenario that runs but probably not as meant (the CLI's ``warning: ...`` lines)."""
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -31,6 +36,11 @@ class Scenario:
 
     def __init__(self, native: _native.NativeScenario):
         self._native = native
+        # What `diveplane run` prints as "warning: ...": gains set for another vehicle, a foil
+        # table measured at another speed, a vehicle-computer period too slow for the loop.
+        for message in native.warnings:
+            where = native.path if native.path is not None else native.name
+            warnings.warn(f"{where}: {message}", DiveplaneWarning, stacklevel=3)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Scenario":
@@ -92,6 +102,12 @@ class Scenario:
         return dict(sorted(self._native.overrides))
 
     @property
+    def warnings(self) -> list[str]:
+        """The loader's warnings, which building the scenario also issued as
+        :class:`DiveplaneWarning`\ s (as ``diveplane run`` prints them)."""
+        return list(self._native.warnings)
+
+    @property
     def path(self) -> Path | None:
         """The scenario file, or ``None`` when built from a dict."""
         p = self._native.path
@@ -140,7 +156,7 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
 
 
 def run(scenario: Scenario | str | os.PathLike, depth_law: Any = None, pitch_law: Any = None) -> "RunResult":
-    """Simulates a scenario (or a scenario file) with the GIL released.
+    """Simulates a scenario (or a scenario file), with the GIL released unless a law is Python.
 
     ``depth_law`` and ``pitch_law`` replace the scenario's laws by laws written in Python
     (docs/python.md, "Laws written in Python"), in the same closed loop, with the same

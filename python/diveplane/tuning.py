@@ -56,7 +56,11 @@ class Tuned:
         text = self._native.text_at(path)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
         try:
-            with os.fdopen(fd, "w") as f:
+            # mkstemp's file is private (0600); the command's file has the umask's mode.
+            umask = os.umask(0)
+            os.umask(umask)
+            os.fchmod(fd, 0o666 & ~umask)
+            with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
                 f.write(text)
             os.replace(tmp, path)
         except BaseException:
@@ -87,7 +91,8 @@ def tune(
     ``budget`` and ``seed``, whatever ``threads`` (default: all cores).
 
     ``scenario`` is a file, or a :class:`Scenario` loaded from one without overrides (the
-    procedure reads the law's file). Ctrl-C stops the tuning at the run in flight.
+    procedure reads the law's file). Ctrl-C stops the tuning once the runs in flight (one per
+    thread) finish, and raises ``KeyboardInterrupt``.
     """
     if isinstance(scenario, Scenario):
         if scenario.path is None or scenario.overrides:

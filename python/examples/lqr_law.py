@@ -58,7 +58,7 @@ class LqrDepthLaw:
     aux_names = ("lqr_depth_error_integral",)
 
     def __init__(self, gains):
-        # Plain floats: the law runs at every integrator stage (160,000 calls in a 40 s run).
+        # Plain floats: the law runs at every integrator stage (about 236,000 calls in a 40 s run at a 1 ms step, the governor's probe run included).
         self.k = [float(g) for g in gains]
 
     def command(self, inp: diveplane.DepthInput):

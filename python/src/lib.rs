@@ -310,6 +310,12 @@ impl NativeScenario {
         self.overrides.clone()
     }
 
+    /// The loader's warnings (what `diveplane run` prints as `warning: ...`).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.scenario.warnings.clone()
+    }
+
     #[getter]
     fn name(&self) -> String {
         self.scenario.file.name.clone()

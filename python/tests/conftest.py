@@ -53,3 +53,14 @@ def cli_bench_1000(cli, tmp_path_factory) -> Path:
         capture_output=True,
     )
     return out
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Under CI (CI=true, as .ci/run sets it) a skipped test fails: a missing optional
+    dependency (pytest.importorskip) must not pass silently there."""
+    outcome = yield
+    report = outcome.get_result()
+    if os.environ.get("CI") and report.skipped and call.excinfo is not None:
+        report.outcome = "failed"
+        report.longrepr = f"skipped under CI=true: {call.excinfo.value}"

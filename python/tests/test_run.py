@@ -169,3 +169,21 @@ def test_a_missing_extra_is_named(repo, monkeypatch):
         r.plot()
     with pytest.raises(ImportError, match=r'diveplane\[pandas\]'):
         r.to_pandas()
+
+
+def test_the_loaders_warnings_are_python_warnings(repo):
+    import tomllib as _toml  # CPython 3.11 in the test venv
+    import warnings
+
+    fig6 = repo / "scenarios/physical/fig6_waves.toml"
+    # The shipped file warns nothing ...
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert diveplane.load_scenario(fig6).warnings == []
+    # ... but its Eq. (13) gains, set for the physical vehicle's B_21, on the paper vehicle do,
+    # as `diveplane run` prints "warning: ...".
+    d = _toml.loads(fig6.read_text())
+    d["vehicle"] = str(repo / "vehicles/paper.toml")
+    with pytest.warns(diveplane.DiveplaneWarning, match=r"set_for_b21.*times"):
+        s = diveplane.Scenario.from_dict(d, base_dir=fig6.parent)
+    assert len(s.warnings) >= 1 and any("set_for_b21" in w for w in s.warnings)

@@ -55,6 +55,7 @@ def test_tune_writes_the_file_the_command_writes(cli, small, tmp_path):
     t = diveplane.tune(law, spec=spec, budget=3, seed=7, threads=1)
     py_file = t.write(out_dir / "py.toml")
     assert py_file.read_bytes() == cli_file.read_bytes()
+    assert py_file.stat().st_mode == cli_file.stat().st_mode  # not mkstemp's private 0600
     # Elsewhere the vehicle path is rewritten for the new folder; beside the law it is the law's own.
     assert 'vehicle = "../laws/vehicles/physical.toml"' in py_file.read_text()
     assert 'vehicle = "vehicles/physical.toml"' in t.text
@@ -116,4 +117,4 @@ def test_ctrl_c_stops_a_tuning(small):
     with pytest.raises(KeyboardInterrupt):
         diveplane.tune(law, spec=spec, budget=100_000, threads=2)
     timer.join()
-    assert time.perf_counter() - t0 < 60  # a hang guard: it stops after the run in flight
+    assert time.perf_counter() - t0 < 60  # a hang guard: it stops after the runs in flight

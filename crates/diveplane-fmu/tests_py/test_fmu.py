@@ -161,7 +161,7 @@ def test_the_zero_order_hold_error_against_the_continuous_law():
     ref = run_csv(continuous, "run_continuous")
     dz = float(np.max(np.abs(fmu["z"] - ref["z_m"])))
     print(f"FMU loop (T = 20 ms) vs the continuous-time law: max |dz| = {dz:.2e} m")
-    assert dz <= TOL_ZOH_M
+    assert 1e-5 < dz <= TOL_ZOH_M  # the hold is there (a sampled run would give 0) and small
 
 
 if __name__ == "__main__":

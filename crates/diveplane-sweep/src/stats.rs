@@ -19,12 +19,19 @@ pub fn is_seed(parameter: &str) -> bool {
     parameter.rsplit(['.', '_']).next() == Some("seed")
 }
 
+/// Keys whose suffix reads as another unit: a depth-error integral is in m s, not m/s.
+const UNIT_EXCEPTIONS: [(&str, &str); 2] = [("integral_max_m_s", "m s"), ("max_integral_m_s", "m s")];
+
 /// The unit of a key from its suffix: (the stem, the unit), or `None` without one.
 fn unit_suffix(key: &str) -> Option<(&str, &'static str)> {
+    if let Some(&(_, unit)) = UNIT_EXCEPTIONS.iter().find(|(name, _)| key.ends_with(name)) {
+        return key.strip_suffix("_m_s").map(|stem| (stem, unit));
+    }
     [
         ("_rad_s", "rad/s"),
+        ("_m2_s3", "m²/s³"),
+        ("_m2_s", "m²/s"),
         ("_m_s", "m/s"),
-        ("_m2_s", "m² s"),
         ("_hz", "Hz"),
         ("_deg", "deg"),
         ("_rad", "rad"),
@@ -426,6 +433,14 @@ mod figure_label_tests {
         assert_eq!(parameter_label("waves.amplitude_scale"), "waves.amplitude_scale [factor on the nominal value]");
         assert_eq!(parameter_label("sea.hs_m"), "sea.hs_m [m]");
         assert_eq!(parameter_label("sea.tp_s"), "sea.tp_s [s]");
+        assert_eq!(parameter_label("controller.max_integral_m_s"), "controller.max_integral_m_s [m s]");
+        assert_eq!(with_unit("integral_max_m_s"), "integral max [m s]");
+        assert_eq!(
+            parameter_label("vehicle_computer.process_noise_depth_m2_s"),
+            "vehicle_computer.process_noise_depth_m2_s [m²/s]"
+        );
+        assert_eq!(with_unit("process_noise_heave_velocity_m2_s3"), "process noise heave velocity [m²/s³]");
+        assert_eq!(with_unit("estimation_rms_w_m_s"), "estimation rms w [m/s]");
         assert_eq!(parameter_label("controller.bandwidth_rad_s"), "controller.bandwidth_rad_s [rad/s]");
         assert_eq!(parameter_label("controller.k1"), "controller.k1 [the scenario file's unit]");
         assert_eq!(histogram_title("max_camber_m", 12, 0), "max_camber_m (12 runs)");

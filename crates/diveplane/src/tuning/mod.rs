@@ -206,6 +206,10 @@ fn evaluate(path: &Path, jobs: &[(String, toml::Value)], threads: usize, progres
         jobs,
         threads,
         |(_, v)| -> Result<(f64, f64, f64), String> {
+            // Once stopped, the runs not yet started are skipped; the tuning then ends.
+            if progress.stopped() {
+                return Err("stopped".into());
+            }
             let file: ScenarioFile = v.clone().try_into().map_err(|e: toml::de::Error| e.to_string())?;
             let s = Scenario::from_file(path, file).map_err(|e| e.to_string())?;
             let r = s.run().map_err(|f| f.error.to_string())?;
@@ -268,8 +272,8 @@ pub trait Progress: Sync {
     }
     /// One run of the batch has finished.
     fn run_done(&self) {}
-    /// Whether to stop: the evaluations left are skipped and [`tune`] gives
-    /// [`TuneError::Stopped`].
+    /// Whether to stop: the runs not yet started are skipped (those in flight finish) and
+    /// [`tune`] gives [`TuneError::Stopped`].
     fn stopped(&self) -> bool {
         false
     }
@@ -358,6 +362,9 @@ pub fn tune(
     let start_law = with_parameters(&law, &params, &start, baseline).map_err(invalid)?;
     let held_start = evaluate(scenario_path, &job_sets(&spec, &start_law).map_err(invalid)?.1, threads, progress);
     let held_tuned = evaluate(scenario_path, &job_sets(&spec, &tuned).map_err(invalid)?.1, threads, progress);
+    if progress.stopped() {
+        return Err(TuneError::Stopped { file: scenario_path.to_path_buf() });
+    }
     let name = law.get("name").and_then(|v| v.as_str()).unwrap_or("law");
     let mut header = String::new();
     let _ = writeln!(header, "# {name}, tuned by `diveplane tune` (crates/diveplane/src/tuning/mod.rs) with:");

@@ -201,7 +201,7 @@ impl Controller {
             }
         }
         self.y_r = reference[0];
-        self.t += h;
+        self.t = t + h; // the master's time, never accumulated
         Ok(())
     }
 

@@ -193,14 +193,23 @@ pub fn model_description(role: Role, model: &Model, name: &str, description: &st
         ));
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
-    let outputs: Vec<usize> =
-        vars.iter().enumerate().filter(|(_, v)| v.causality == "output").map(|(i, _)| i + 1).collect();
-    for i in &outputs {
-        x.push_str(&format!("      <Unknown index=\"{i}\"/>\n"));
+    // Every output but the plant's applied camber is a state, a function of the state and
+    // time, or (the law's command) computed at the step's start and held: none depends on an
+    // input set at the same communication point, so `dependencies=""` says so, and a master
+    // sees no algebraic loop. An instantaneous actuator passes the command straight to
+    // `delta`, so it keeps the default (it may depend on every input).
+    let outputs: Vec<(usize, &str)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == "output")
+        .map(|(i, v)| (i + 1, if v.name == "delta" { "" } else { " dependencies=\"\"" }))
+        .collect();
+    for (i, dependencies) in &outputs {
+        x.push_str(&format!("      <Unknown index=\"{i}\"{dependencies}/>\n"));
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for i in &outputs {
-        x.push_str(&format!("      <Unknown index=\"{i}\"/>\n"));
+    for (i, dependencies) in &outputs {
+        x.push_str(&format!("      <Unknown index=\"{i}\"{dependencies}/>\n"));
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     x

@@ -205,7 +205,8 @@ impl Plant {
             return Err(format!("the plant stopped earlier: {why}"));
         }
         crate::check_step(self.t, self.duration_s, t, h)?;
-        let out = self.integrate(self.t + h);
+        // To the master's t + h, so the time is never accumulated step by step.
+        let out = self.integrate(t + h);
         if let Err(why) = &out {
             self.failed = Some(why.clone());
         }

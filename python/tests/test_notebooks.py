@@ -185,7 +185,9 @@ def test_monte_carlo_notebook(cli_bench_1000, kernel_dir, tmp_path):
     out = tmp_path / "notebook_runs.parquet"
     nb, probe, _ = execute(
         "monte_carlo.ipynb",
-        probe_source("'rows': len(runs), 'columns': list(runs.columns)",
+        probe_source("'rows': len(runs), 'columns': list(runs.columns), "
+                     "'wave_camber_mm': runs[runs.waves == 'Section C wave'].max_camber_mm.median(), "
+                     "'wave_depth_error_m': runs[runs.waves == 'Section C wave'].max_depth_error_m.max()",
                      before=f"import pyarrow.parquet as _pq\n_pq.write_table(table, {str(out)!r})"),
         kernel_dir,
     )
@@ -195,6 +197,10 @@ def test_monte_carlo_notebook(cli_bench_1000, kernel_dir, tmp_path):
     # 100 plants of bench_1000, calm and waves: sample m depends only on (seed, m), so the
     # notebook's table is the first 200 rows of the CLI's runs.parquet of the full sweep.
     assert probe["rows"] == 200 and "waves" in probe["columns"]
+    # What its text says: in the wave the law asks for about a metre of camber (the paper
+    # vehicle's calibrated unit, docs/fig6_camber.md), and the depth error stays within a few cm.
+    assert 500 < probe["wave_camber_mm"] < 2000, probe["wave_camber_mm"]
+    assert probe["wave_depth_error_m"] < 0.1, probe["wave_depth_error_m"]
     table = pq.read_table(out)
     cli = pq.read_table(cli_bench_1000 / "runs.parquet")
     assert table.schema.equals(cli.schema)

@@ -507,14 +507,26 @@ impl PitchLaw for PyPitchLaw {
         }
     }
     fn applied(&mut self, st_deviation: [f64; 2]) {
+        // The loop calls try_applied; this is the trait's infallible form.
+        let _ = self.try_applied(st_deviation);
+    }
+    fn try_applied(&mut self, st_deviation: [f64; 2]) -> Result<(), LawError> {
         let t = self.k.saturating_sub(1) as f64 * self.period;
-        Python::attach(|py| {
+        let raised = Python::attach(|py| {
             let obj = self.obj.bind(py);
-            if obj.hasattr("applied").unwrap_or(false) {
-                if let Err(e) = obj.call_method1("applied", (st_deviation[0], st_deviation[1])) {
-                    record(&self.failure, t, Fault::Raised(e));
-                }
+            match obj.hasattr("applied") {
+                Ok(true) => obj.call_method1("applied", (st_deviation[0], st_deviation[1])).err(),
+                Ok(false) => None,
+                Err(e) => Some(e),
             }
         });
+        match raised {
+            None => Ok(()),
+            Some(e) => {
+                // The run stops at this cycle, not at the next one.
+                record(&self.failure, t, Fault::Raised(e));
+                Err(LawError::Failed { law: self.name })
+            }
+        }
     }
 }

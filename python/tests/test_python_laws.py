@@ -290,6 +290,21 @@ def test_pitch_law_errors(repo):
     assert isinstance(info.value.__cause__, RuntimeError)
     assert len(info.value.cycles["k"]) == 3
 
+    class RaisingInApplied(Proportional):
+        def applied(self, st1, st2):
+            if self.k == 3:
+                raise ValueError("history full")
+
+        def cycle(self, inp):
+            self.k = inp.k
+            return Proportional.cycle(self, inp)
+
+    # An exception in applied() stops the run at the cycle it was applied in, as one in cycle() does.
+    with pytest.raises(SimulationError, match=r'Python pitch law "p_pitch" raised ValueError: history full at t = 0\.3') as info:
+        diveplane.run(s, pitch_law=RaisingInApplied())
+    assert isinstance(info.value.__cause__, ValueError)
+    assert 0.29 - 1e-9 <= info.value.partial["t_s"][-1] <= 0.3 + 1e-9  # not a flap period (0.1 s) later
+
     class Bad(Proportional):
         def cycle(self, inp):
             return 0.1

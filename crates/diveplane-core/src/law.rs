@@ -183,6 +183,12 @@ pub trait PitchLaw {
     }
     /// The St~(k) actually applied after the foils' limits (for the law's history).
     fn applied(&mut self, _st_deviation: [f64; 2]) {}
+    /// [`PitchLaw::applied`] for a law that can fail (the loop calls this one): an error
+    /// stops the run at the cycle it was applied in. The default never fails.
+    fn try_applied(&mut self, st_deviation: [f64; 2]) -> Result<(), LawError> {
+        self.applied(st_deviation);
+        Ok(())
+    }
     /// The components of the law's parameter estimate (at most [`MAX_ESTIMATES`]), logged
     /// per cycle in this order.
     fn estimates(&self) -> &'static [Diagnostic] {

@@ -138,6 +138,13 @@ impl PitchLaw for ScenarioPitchLaw {
             Self::Custom(l) => l.applied(st_deviation),
         }
     }
+    fn try_applied(&mut self, st_deviation: [f64; 2]) -> Result<(), LawError> {
+        match self {
+            Self::Held(l) => l.try_applied(st_deviation),
+            Self::AdaptivePredictive(l) => l.try_applied(st_deviation),
+            Self::Custom(l) => l.try_applied(st_deviation),
+        }
+    }
     fn estimates(&self) -> &'static [Diagnostic] {
         match self {
             Self::Held(l) => l.estimates(),

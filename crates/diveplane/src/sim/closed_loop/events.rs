@@ -68,7 +68,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let limited = st_requested.map(|s| foils.limit(s));
         let st = limited.map(|(s, _, _)| s);
         let clipped = limited.iter().any(|l| l.2);
-        self.pitch.applied([st[0] - st_star, st[1] - st_star]);
+        self.pitch.try_applied([st[0] - st_star, st[1] - st_star])?;
         let mut estimate = [0.0; MAX_ESTIMATES];
         let n = self.pitch.estimates().len().min(MAX_ESTIMATES);
         self.pitch.estimate_values(&mut estimate[..n]);

@@ -8,7 +8,11 @@
 
 mod closed_loop;
 mod laws;
+mod run;
+mod sweep;
 mod tuning;
+
+use run::{attach_partial, layout_name, NativeRun};
 
 use diveplane::analysis::analyze_plant;
 use diveplane::config::{parse_toml, set_toml_path, ConfigError, MAX_NESTING};
@@ -19,15 +23,11 @@ use diveplane::scenario::{
 };
 use diveplane::sim::{CycleLog, Sample};
 use diveplane::vehicle::{VehicleModel, VehicleParams};
-use diveplane_sweep::{Shard, SweepError, SweepOptions};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc};
-use std::time::Duration;
 
 create_exception!(
     diveplane,
@@ -453,185 +453,6 @@ fn law_error(py: Python<'_>, path: &Path, who: &str, f: laws::Failure, during: &
     }
 }
 
-/// The raw timeseries columns of `samples`: (names, samples, column-major little-endian f64).
-fn sample_columns<'py>(
-    py: Python<'py>,
-    samples: &[Sample],
-    diagnostics: &'static [diveplane::control::Diagnostic],
-    target: f64,
-) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
-    let n = samples.len();
-    let names = timeseries::columns(diagnostics);
-    let width = names.len();
-    // Column-major, written straight into the bytes object, so that each numpy column is a
-    // contiguous slice of one buffer.
-    let data = PyBytes::new_with(py, n * width * 8, |bytes| {
-        for (i, s) in samples.iter().enumerate() {
-            for (c, v) in timeseries::row(s, diagnostics.len(), target).iter().enumerate() {
-                let at = (c * n + i) * 8;
-                bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
-            }
-        }
-        Ok(())
-    })?;
-    Ok((names, n, data))
-}
-
-/// The `cycles.csv` columns of `cycles` as (names, cycles, column-major little-endian f64):
-/// k and clipped as numbers, a missing prediction error as NaN.
-fn cycle_columns<'py>(
-    py: Python<'py>,
-    cycles: &[CycleLog],
-    estimates: &'static [diveplane::control::Diagnostic],
-) -> (Vec<String>, usize, Bound<'py, PyBytes>) {
-    let m = estimates.len().min(diveplane::control::MAX_ESTIMATES);
-    let mut names: Vec<String> = timeseries::CYCLE_COLUMNS.iter().map(|c| c.to_string()).collect();
-    names.extend(estimates[..m].iter().map(|d| d.name.to_string()));
-    let n = cycles.len();
-    let mut data = vec![0.0f64; names.len() * n];
-    for (i, c) in cycles.iter().enumerate() {
-        let mut row = vec![
-            c.k as f64,
-            c.t,
-            c.theta_err,
-            c.st[0],
-            c.st[1],
-            c.tip[0],
-            c.tip[1],
-            c.st_requested[0],
-            c.st_requested[1],
-            f64::from(u8::from(c.clipped)),
-            c.prediction_error.unwrap_or(f64::NAN),
-        ];
-        row.extend_from_slice(&c.estimate[..m]);
-        for (j, v) in row.iter().enumerate() {
-            data[j * n + i] = *v;
-        }
-    }
-    (names, n, f64_bytes(py, data.into_iter()))
-}
-
-/// Puts a stopped run's record on its exception: `_partial` (the timeseries columns up to
-/// the stop) and `_cycles`, which the Python side turns into numpy arrays.
-fn attach_partial(py: Python<'_>, err: &PyErr, scenario: &Scenario, f: &RunFailure) {
-    let value = err.value(py);
-    let l = &scenario.closed_loop;
-    if let Ok(cols) = sample_columns(py, &f.partial, l.diagnostics(), scenario.target_depth()) {
-        let _ = value.setattr("_partial", cols);
-    }
-    let _ = value.setattr("_cycles", cycle_columns(py, &f.cycles, l.estimates()));
-    let _ = value.setattr("stopped_at_s", f.error.time());
-}
-
-fn layout_name(layout: FigureLayout) -> String {
-    serde_json::to_value(layout).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
-}
-
-fn f64_bytes<'py>(py: Python<'py>, values: impl Iterator<Item = f64>) -> Bound<'py, PyBytes> {
-    let mut bytes = Vec::with_capacity(values.size_hint().0 * 8);
-    for v in values {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    PyBytes::new(py, &bytes)
-}
-
-/// One finished run.
-#[pyclass(module = "diveplane._native", frozen)]
-struct NativeRun {
-    result: RunResult,
-    target: f64,
-    layout: FigureLayout,
-    /// The depth law's named outputs (its own CSV columns).
-    diagnostics: &'static [diveplane::control::Diagnostic],
-    /// The pitch law's estimate components (cycles.csv's last columns).
-    estimates: &'static [diveplane::control::Diagnostic],
-}
-
-impl NativeRun {
-    fn new(scenario: &Scenario, result: RunResult) -> Self {
-        Self {
-            target: scenario.target_depth(),
-            layout: scenario.file.figure.layout,
-            diagnostics: scenario.closed_loop.diagnostics(),
-            estimates: scenario.closed_loop.estimates(),
-            result,
-        }
-    }
-}
-
-#[pymethods]
-impl NativeRun {
-    /// The `timeseries.csv` columns: (names, samples, one buffer of little-endian f64
-    /// holding column after column).
-    fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<&'static str>, usize, Bound<'py, PyBytes>)> {
-        sample_columns(py, &self.result.samples, self.diagnostics, self.target)
-    }
-
-    /// The `cycles.csv` columns (one row per flap cycle of an active pitch law): (names,
-    /// cycles, one buffer of little-endian f64 holding column after column).
-    fn cycles<'py>(&self, py: Python<'py>) -> (Vec<String>, usize, Bound<'py, PyBytes>) {
-        cycle_columns(py, &self.result.cycles, self.estimates)
-    }
-
-    /// `cycles.csv` as `diveplane run` writes it (header only when no cycle was run).
-    fn cycles_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = timeseries::cycles_csv(&self.result.cycles, self.estimates)
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        Ok(PyBytes::new(py, &bytes))
-    }
-
-    /// `summary.json` as written by `diveplane run` without `--set` (the Python side adds
-    /// `overrides`).
-    fn summary_json(&self) -> PyResult<String> {
-        serde_json::to_string(&self.result.summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
-    }
-
-    /// `timeseries.csv` as `diveplane run` writes it.
-    fn timeseries_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = timeseries::to_csv(&self.result.samples, self.diagnostics, self.target)
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        Ok(PyBytes::new(py, &bytes))
-    }
-
-    /// The figure's panels as the CLI draws them: a list of dicts with title, x_label,
-    /// y_label and series (label, markers, x and y as f64 buffers).
-    fn panels<'py>(&self, py: Python<'py>, layout: Option<&str>) -> PyResult<Bound<'py, PyList>> {
-        let layout = match layout {
-            None => self.layout,
-            Some(name) => serde_json::from_value(serde_json::Value::String(name.to_string())).map_err(|_| {
-                DiveplaneError::new_err(format!(
-                    "unknown figure layout {name:?}: use fig3, fig4, fig5, fig6 or combined"
-                ))
-            })?,
-        };
-        let out = PyList::empty(py);
-        for p in panels::panels(layout, &self.result.samples, &self.result.cycles) {
-            let d = PyDict::new(py);
-            d.set_item("title", &p.title)?;
-            d.set_item("x_label", &p.x_label)?;
-            d.set_item("y_label", &p.y_label)?;
-            let series = PyList::empty(py);
-            for s in &p.series {
-                let sd = PyDict::new(py);
-                sd.set_item("label", &s.label)?;
-                sd.set_item("markers", s.markers)?;
-                sd.set_item("x", f64_bytes(py, s.points.iter().map(|p| p.0)))?;
-                sd.set_item("y", f64_bytes(py, s.points.iter().map(|p| p.1)))?;
-                series.append(sd)?;
-            }
-            d.set_item("series", series)?;
-            out.append(d)?;
-        }
-        Ok(out)
-    }
-
-    /// The scenario's figure layout.
-    #[getter]
-    fn figure_layout(&self) -> String {
-        layout_name(self.layout)
-    }
-}
-
 /// The linear analysis of a vehicle file (a path) or of a dict of the vehicle schema
 /// (relative paths in it resolve against `base_dir`), as the JSON of `diveplane analyze --json`.
 #[pyfunction]
@@ -655,108 +476,6 @@ fn analyze_json(py: Python<'_>, vehicle: &Bound<'_, PyAny>, base_dir: PathBuf) -
     serde_json::to_string(&analysis).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-/// A sweep dict as sweep-file TOML text, its `base` made absolute against `base_dir` so
-/// that the text can be run from any folder.
-#[pyfunction]
-fn sweep_dict_to_toml(value: &Bound<'_, PyAny>, base_dir: PathBuf) -> PyResult<String> {
-    let path = base_dir.join(DICT_NAME);
-    let mut doc = dict_to_toml(value, &path)?;
-    if let Some(toml::Value::String(base)) = doc.get_mut("base") {
-        let resolved = base_dir.join(&*base);
-        *base = resolved.display().to_string();
-    }
-    toml::to_string(&doc).map_err(|e| DiveplaneError::new_err(format!("{}: {e}", path.display())))
-}
-
-/// How often a running sweep looks for Ctrl-C.
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-/// Runs `work` on a thread of its own (named after `what`) while this one, without the GIL,
-/// waits for it and checks for signals every [`SIGNAL_POLL`]: on Ctrl-C it sets `stop`, lets
-/// the work wind down (a sweep finishes the batch in flight), and re-raises.
-pub(crate) fn interruptible<R: Send + 'static>(
-    py: Python<'_>,
-    what: &str,
-    stop: &AtomicBool,
-    work: impl FnOnce() -> R + Send + 'static,
-) -> PyResult<R> {
-    let (done_tx, done_rx) = mpsc::channel();
-    let worker = std::thread::Builder::new()
-        .name(format!("diveplane-{what}"))
-        .spawn(move || {
-            // The receiver only goes away if this function has already returned.
-            let _ = done_tx.send(work());
-        })
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the {what} thread: {e}")))?;
-    // A Receiver is not Sync, so each wait takes it and hands it back.
-    let mut done_rx = done_rx;
-    let result = loop {
-        let (rx, waited) = py.detach(move || {
-            let waited = done_rx.recv_timeout(SIGNAL_POLL);
-            (done_rx, waited)
-        });
-        done_rx = rx;
-        match waited {
-            Ok(result) => break result,
-            Err(mpsc::RecvTimeoutError::Timeout) => {
-                if let Err(interrupt) = py.check_signals() {
-                    stop.store(true, Ordering::SeqCst);
-                    let _ = py.detach(|| worker.join());
-                    return Err(interrupt);
-                }
-            }
-            Err(mpsc::RecvTimeoutError::Disconnected) => {
-                return Err(PyRuntimeError::new_err(format!("the {what} thread ended without a result (it panicked)")));
-            }
-        }
-    };
-    let _ = py.detach(|| worker.join());
-    Ok(result)
-}
-
-/// Runs a sweep file into `out` with the library code `diveplane sweep` uses, with the GIL
-/// released; returns its `summary.json` text. On Ctrl-C (a pending KeyboardInterrupt) the
-/// sweep stops after the batch in flight, keeping every finished batch in `out` for
-/// `resume`, and the KeyboardInterrupt is raised.
-#[pyfunction]
-#[pyo3(signature = (spec, out, threads, shard_index, shard_count, resume))]
-fn sweep_into(
-    py: Python<'_>,
-    spec: PathBuf,
-    out: PathBuf,
-    threads: Option<usize>,
-    shard_index: u64,
-    shard_count: u64,
-    resume: bool,
-) -> PyResult<String> {
-    if let Some(n) = threads.filter(|&n| n == 0 || n > 1024) {
-        return Err(DiveplaneError::new_err(format!("threads must be between 1 and 1024, got {n}")));
-    }
-    if shard_count == 0 || shard_index >= shard_count {
-        return Err(DiveplaneError::new_err(format!(
-            "shard must be (K, N) with 0 <= K < N, got ({shard_index}, {shard_count})"
-        )));
-    }
-    let stop = Arc::new(AtomicBool::new(false));
-    let opts = SweepOptions {
-        out,
-        threads,
-        shard: Shard { index: shard_index, count: shard_count },
-        resume,
-        csv: false,
-        progress: None,
-        stop: Some(stop.clone()),
-        stop_after_batches: None,
-    };
-    let result = interruptible(py, "sweep", &stop, move || diveplane_sweep::run(&spec, &opts))?;
-    let summary = result.map_err(sweep_error)?;
-    serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))
-}
-
-fn sweep_error(e: SweepError) -> PyErr {
-    DiveplaneError::new_err(e.to_string())
-}
-
 /// The native module; `diveplane/__init__.py` wraps it.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -771,8 +490,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<laws::PyDepthInput>()?;
     m.add_class::<laws::PyPitchInput>()?;
     m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_dict_to_toml, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_into, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_dict_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_into, m)?)?;
     m.add_function(wrap_pyfunction!(closed_loop::closed_loop_json, m)?)?;
     m.add_class::<tuning::NativeTuned>()?;
     m.add_function(wrap_pyfunction!(tuning::tune_law, m)?)?;

@@ -1,7 +1,8 @@
 //! `tune_law`: the one tuning procedure of `diveplane tune` (`diveplane::tuning`) on a law
 //! file, on a thread of its own so that Ctrl-C stops it; and `NativeTuned`, its result.
 
-use super::{interruptible, DiveplaneError};
+use super::sweep::interruptible;
+use super::DiveplaneError;
 use diveplane::tuning::{tune, Progress, TuneOptions, Tuned};
 use pyo3::prelude::*;
 use std::path::PathBuf;

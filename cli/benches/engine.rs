@@ -1,6 +1,8 @@
 //! Criterion benchmarks of the hot path: one right-hand-side evaluation, one
 //! controller evaluation, a whole fig3_nominal run (RK4 and Dormand-Prince; with every
-//! output, metrics only, and the state only), and the bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
+//! output, metrics only, and the state only), a Section C wave run for its metrics (the
+//! sweeps' run; Dormand-Prince and DOP853, with and without kinks located), and the
+//! bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use diveplane::control::DorsalOnlyController;
@@ -47,6 +49,25 @@ fn whole_runs(c: &mut Criterion) {
     g.finish();
 }
 
+/// The sweeps' wave run (`sweeps/base_fig3_waves.toml`, rtol 1e-6) for its metrics, each
+/// method with and without landing on the law's corners.
+fn wave_runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fig6_wave_metrics");
+    g.sample_size(20);
+    let base = Scenario::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../sweeps/base_fig3_waves.toml")))
+        .expect("wave base");
+    for locate_kinks in [false, true] {
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-8, locate_kinks, ..Default::default() };
+        let kinks = if locate_kinks { "_kinks" } else { "" };
+        for (name, integrator) in [("dopri5", Integrator::Dopri5(tol)), ("dop853", Integrator::Dop853(tol))] {
+            let mut s = base.clone();
+            s.integrator = integrator;
+            g.bench_function(format!("{name}_rtol1e-6{kinks}"), |b| b.iter(|| s.run_summary().expect("runs")));
+        }
+    }
+    g.finish();
+}
+
 fn sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
@@ -70,5 +91,5 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, hot_path, whole_runs, sweep);
+criterion_group!(benches, hot_path, whole_runs, wave_runs, sweep);
 criterion_main!(benches);

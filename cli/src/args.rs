@@ -195,7 +195,7 @@ pub enum Command {
     },
     /// Time repeated runs of a scenario and print seconds per run as JSON (used by bench/).
     #[command(
-        after_help = "Examples:\n  diveplane time scenarios/paper/fig3_nominal.toml --repeat 20\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --timeseries /tmp/z.csv\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --method dop853"
+        after_help = "Examples:\n  diveplane time scenarios/paper/fig3_nominal.toml --repeat 20\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --timeseries /tmp/z.csv\n  diveplane time scenarios/paper/fig3_nominal.toml --rtol 1e-8 --atol 1e-10 --method dop853\n  diveplane time sweeps/base_fig3_waves.toml --rtol 1e-6 --atol 1e-8 --locate-kinks --outputs metrics"
     )]
     Time {
         /// Scenario file.
@@ -212,6 +212,10 @@ pub enum Command {
         /// The adaptive method of --rtol: Dormand-Prince 5(4) or DOP853.
         #[arg(long, value_enum, default_value_t = Method::Dopri5, requires = "rtol")]
         method: Method,
+        /// With --rtol: end failed steps on the law's and the actuator's corners (the file key
+        /// `simulation.locate_kinks`).
+        #[arg(long, requires = "rtol")]
+        locate_kinks: bool,
         /// What each run computes at its output samples.
         #[arg(long, value_enum, default_value_t = Outputs::Full)]
         outputs: Outputs,

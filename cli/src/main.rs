@@ -48,8 +48,8 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::ExportAutopilot { scenario, out, period_s, set } => {
             commands::export_autopilot::command(&scenario, &out, period_s, &set)
         }
-        Command::Time { scenario, repeat, rtol, atol, method, outputs, timeseries, set } => {
-            let run = commands::time::Timing { repeat, rtol: rtol.map(|r| (r, method)), atol, outputs };
+        Command::Time { scenario, repeat, rtol, atol, method, locate_kinks, outputs, timeseries, set } => {
+            let run = commands::time::Timing { repeat, rtol: rtol.map(|r| (r, method)), atol, locate_kinks, outputs };
             commands::time::command(&scenario, run, timeseries.as_deref(), &set)
         }
         Command::Sweep { sweep, out, threads, shard, resume, csv, force, stop_after_batches } => {

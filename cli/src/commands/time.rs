@@ -21,6 +21,8 @@ pub struct Timing {
     pub rtol: Option<(f64, Method)>,
     /// Its atol.
     pub atol: f64,
+    /// Whether that method locates kinks.
+    pub locate_kinks: bool,
     /// What each run computes at its samples.
     pub outputs: Outputs,
 }
@@ -28,7 +30,7 @@ pub struct Timing {
 /// Times `repeat` runs of the scenario at `path` and prints seconds per run with the
 /// counters; writes the last run's samples to `timeseries`.
 pub fn command(path: &Path, timing: Timing, timeseries: Option<&Path>, overrides: &[(String, String)]) -> Result<()> {
-    let Timing { repeat, rtol, atol, outputs } = timing;
+    let Timing { repeat, rtol, atol, locate_kinks, outputs } = timing;
     if !(1..=MAX_REPEAT).contains(&repeat) {
         bail!("--repeat must be between 1 and {MAX_REPEAT}, got {repeat}");
     }
@@ -48,7 +50,7 @@ pub fn command(path: &Path, timing: Timing, timeseries: Option<&Path>, overrides
     }
     let mut s = load_scenario(path, overrides)?;
     if let Some((rtol, method)) = rtol {
-        let tol = Tolerances { rtol, atol, ..Default::default() };
+        let tol = Tolerances { rtol, atol, locate_kinks, ..Default::default() };
         s.integrator = match method {
             Method::Dopri5 => Integrator::Dopri5(tol),
             Method::Dop853 => Integrator::Dop853(tol),

@@ -73,6 +73,9 @@ impl core::error::Error for LawError {}
 /// right-hand side allocates nothing.
 pub const MAX_DIAGNOSTICS: usize = 4;
 
+/// The most switching functions a depth law reports ([`DepthLaw::switching`]).
+pub const MAX_SWITCHING: usize = 4;
+
 /// The most estimate components a pitch law logs per flap cycle.
 pub const MAX_ESTIMATES: usize = 9;
 
@@ -155,6 +158,14 @@ pub trait DepthLaw {
     }
     /// The camber command, and the time derivatives of the law's states in `aux_rates`.
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError>;
+    /// The law's switching functions at `input`, into `out` (at most [`MAX_SWITCHING`]):
+    /// values whose sign changes mark where the camber it asks for stops being smooth in the
+    /// state, such as the corners of sat(S/epsilon). An adaptive stepper that locates kinks
+    /// ends a failed step on their zeros. Returns how many it wrote; the default has none,
+    /// and a law that cannot be evaluated at `input` reports none.
+    fn switching(&self, _input: &DepthInput, _out: &mut [f64; MAX_SWITCHING]) -> usize {
+        0
+    }
 }
 
 /// What a pitch law asks for at the start of a flap cycle.

@@ -120,6 +120,41 @@ fn wave_solver_statistics_are_pinned() {
     assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1649, 539, 13130), "{st:?}");
 }
 
+/// Landing on kinks (`simulation.locate_kinks`) on the same wave: twice a wave period S
+/// crosses its boundary layer (2 eps wide) in about 5 ms, and the crossflow's split point
+/// w/q passes the hull's ends, so a step across them fails. Ending the retry on the located
+/// corner takes Dormand-Prince from 13,130 evaluations to 11,240 and DOP853 from 33,753 to
+/// 20,782, and keeps z closer to a tight reference than without (DOP853 at rtol 1e-11, which
+/// Dormand-Prince at 1e-11 with kinks located meets to 5e-12 m).
+#[test]
+fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
+    let base = Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
+    let with = |integrator| {
+        let mut s = base.clone();
+        s.integrator = integrator;
+        s.run().unwrap()
+    };
+    let tol = |locate_kinks| Tolerances { rtol: 1e-6, atol: 1e-8, locate_kinks, ..Default::default() };
+    let reference = with(Integrator::Dop853(Tolerances { rtol: 1e-11, atol: 1e-13, ..Default::default() }));
+    let z_error = |r: &diveplane::scenario::RunResult| {
+        r.samples.iter().zip(&reference.samples).map(|(a, b)| (a.z - b.z).abs()).fold(0.0, f64::max)
+    };
+    let (plain, located) = (with(Integrator::Dopri5(tol(false))), with(Integrator::Dopri5(tol(true))));
+    let counts = |r: &diveplane::scenario::RunResult| (r.stats.accepted, r.stats.rejected, r.stats.rhs_evals);
+    assert_eq!(counts(&plain), (1649, 539, 13130));
+    assert_eq!(counts(&located), (1517, 356, 11240));
+    let (e_plain, e_located) = (z_error(&plain), z_error(&located));
+    assert!(e_located < e_plain && e_located < 1e-6, "{e_located:e} against {e_plain:e}");
+    let dop853 = with(Integrator::Dop853(tol(true)));
+    assert_eq!(counts(&dop853), (964, 530, 20782));
+    assert!(z_error(&dop853) < 1e-6, "{:e}", z_error(&dop853));
+    // Calm water has no corner the state crosses: Fig. 3 at rtol 1e-8 is unchanged.
+    let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+    s.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, locate_kinks: true, ..Default::default() });
+    let st = s.run().unwrap().stats;
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (307, 3, 1862), "{st:?}");
+}
+
 /// A law with more continuous states than the loop's fixed capacity is refused with the
 /// counts, not a panic.
 #[test]

@@ -167,3 +167,41 @@ fn closed_form_lie_terms_match_dual_numbers_at_special_points() {
         }
     }
 }
+
+/// The law's switching functions mark its corners: the first two are S + epsilon and
+/// S - epsilon, with S the law's own sliding variable; the other two vanish where the
+/// crossflow's split point w/q reaches the hull's ends, and there (only) a* has a kink in w:
+/// its one-sided slopes differ.
+#[test]
+fn the_switching_functions_vanish_on_the_laws_corners() {
+    use diveplane::control::{DepthInput, DepthLaw, FoilForcing, MAX_SWITCHING};
+    let (c, _) = controller();
+    let input = |x: [f64; 4]| DepthInput {
+        t: 0.0,
+        x,
+        aux: &[0.01],
+        reference: [0.5, 0.1, 0.0, 0.0],
+        foil: FoilForcing::default(),
+        camber_max: f64::INFINITY,
+        sin_cos_theta: None,
+    };
+    let x = [0.4, 0.02, 0.05, 0.01];
+    let mut g = [0.0; MAX_SWITCHING];
+    assert_eq!(c.switching(&input(x), &mut g), 4);
+    let s = c.command(&input(x), &mut [0.0]).unwrap().diagnostics[0];
+    let eps = 0.01; // DorsalOnlyGains::default()
+    assert_eq!((g[0], g[1]), (s + eps, s - eps));
+    let stations = c.model().profile().stations().to_vec();
+    let nose = stations[stations.len() - 1].0;
+    let q = 0.05;
+    let on_nose = [0.4, nose * q, q, 0.01];
+    c.switching(&input(on_nose), &mut g);
+    assert!(g[3].abs() < 1e-15, "{g:?}");
+    let a_star = |w: f64| c.lie_terms([0.4, w, q, 0.01]).a_star;
+    let kink = |w: f64| {
+        let h = 1e-6;
+        let (left, right) = ((a_star(w) - a_star(w - h)) / h, (a_star(w + h) - a_star(w)) / h);
+        (right - left).abs()
+    };
+    assert!(kink(nose * q) > 100.0 * kink(0.5 * nose * q), "{} {}", kink(nose * q), kink(0.5 * nose * q));
+}

@@ -13,7 +13,7 @@
 //! estimates can be projected onto a box (anti-windup). The flap-aware option feeds
 //! forward only the cycle-mean foil force of Eq. (3).
 
-use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, SLIDING_VARIABLE};
+use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SLIDING_VARIABLE};
 use crate::math::{cos, sin, sin_cos};
 use crate::model::{Forcing, PlantModel};
 
@@ -198,5 +198,22 @@ impl DepthLaw for AdaptiveSlidingLaw {
             aux_rates[i] = if hold || at_bound { 0.0 } else { *rate };
         }
         Ok(DepthCommand::new(out.delta, input.x[0]).with_diagnostics(&[out.s]))
+    }
+    /// The corners of sat(S/phi) at S = -phi and S = +phi, or the jump of sgn(S) at S = 0.
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        let [z, w, _, theta] = input.x;
+        let (s_th, c_th) = sin_cos(theta);
+        let e = z - input.reference[0];
+        let s = -self.model.speed * s_th + w * c_th - input.reference[1] + self.gains.lambda * e;
+        match self.gains.boundary_layer {
+            Some(phi) => {
+                (out[0], out[1]) = (s + phi, s - phi);
+                2
+            }
+            None => {
+                out[0] = s;
+                1
+            }
+        }
     }
 }

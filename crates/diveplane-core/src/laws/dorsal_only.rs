@@ -16,7 +16,7 @@
 //! ([`DorsalOnlyLaw::lie_terms_dual`]) are kept as the reference the tests compare
 //! against. The surface is Eq. (52) and the law Eq. (56).
 
-use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, SLIDING_VARIABLE};
+use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SLIDING_VARIABLE};
 use crate::math::dual::{seed, Dual2, Scalar};
 use crate::model::PlantModel;
 
@@ -45,6 +45,22 @@ impl Switching {
                 }
             }
             Self::Saturation { epsilon } => (s / epsilon).clamp(-1.0, 1.0),
+        }
+    }
+
+    /// Where the term stops being smooth in S, as values whose zeros mark it: the corners
+    /// S = -epsilon and S = +epsilon of sat, or the jump of sgn at S = 0. Returns how many.
+    pub fn corners(&self, s: f64, out: &mut [f64]) -> usize {
+        match *self {
+            Self::Sign => {
+                out[0] = s;
+                1
+            }
+            Self::Saturation { epsilon } => {
+                out[0] = s + epsilon;
+                out[1] = s - epsilon;
+                2
+            }
         }
     }
 }
@@ -380,5 +396,19 @@ impl DepthLaw for DorsalOnlyLaw {
         let pushes_out = out.delta.abs() > input.camber_max && out.delta * rate / out.lie.b_star < 0.0;
         aux_rates[0] = if self.gains.anti_windup && pushes_out { 0.0 } else { rate };
         Ok(DepthCommand::new(out.delta, out.lie.xi[0]).with_diagnostics(&[out.s, out.lie.b_star]))
+    }
+    /// The corners of the switching term in S, and the crossflow's split point w/q passing
+    /// an end of the hull (u = w - x q = 0 at the first or last station): there the signed
+    /// breadth moments in a*, b* and xi_3 stop being differentiable.
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        let trig = input.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(input.x[3]));
+        let Ok(law) = self.camber_trig(&input.x, trig, input.aux[0], &input.reference) else { return 0 };
+        let n = self.gains.switching.corners(law.s, out);
+        let stations = self.model.profile().stations();
+        let [_, w, q, _] = input.x;
+        for (k, &(x, _)) in [stations[0], stations[stations.len() - 1]].iter().enumerate() {
+            out[n + k] = w - x * q;
+        }
+        n + 2
     }
 }

@@ -15,7 +15,7 @@
 //! estimates can be projected onto a box (anti-windup). The flap-aware option feeds
 //! forward only the cycle-mean foil force of Eq. (3).
 
-use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
+use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING};
 use super::ControlError;
 use crate::vehicle::VehicleModel;
 pub use diveplane_core::laws::adaptive_sliding::{
@@ -92,5 +92,8 @@ impl DepthLaw for AdaptiveSliding {
     }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         self.law.command(input, aux_rates)
+    }
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        self.law.switching(input, out)
     }
 }

@@ -4,7 +4,7 @@
 //! [`DorsalOnlyLaw`], which the vehicle computer runs; this module checks the gains and takes
 //! C~ and b from the linear analysis of Eq. (40)-(46).
 
-use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
+use super::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING};
 use super::ControlError;
 use crate::analysis::LinearAnalysis;
 use crate::vehicle::VehicleModel;
@@ -71,5 +71,8 @@ impl DepthLaw for DorsalOnlyController {
     }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         self.law.command(input, aux_rates)
+    }
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        self.law.switching(input, out)
     }
 }

@@ -275,6 +275,10 @@ pub enum SimulationSpec {
         /// Largest step (s) (default unlimited).
         #[serde(default = "default_max_step")]
         max_step_s: f64,
+        /// End a failed step on the first corner of the law or the actuator it crossed
+        /// (default false; docs/integrators.md).
+        #[serde(default)]
+        locate_kinks: bool,
     },
     /// Adaptive DOP853 (order 8), with the fields and checks of `dopri5`.
     Dop853 {
@@ -292,6 +296,10 @@ pub enum SimulationSpec {
         /// Largest step (s) (default unlimited).
         #[serde(default = "default_max_step")]
         max_step_s: f64,
+        /// End a failed step on the first corner of the law or the actuator it crossed
+        /// (default false; docs/integrators.md).
+        #[serde(default)]
+        locate_kinks: bool,
     },
 }
 

@@ -326,8 +326,8 @@ impl Scenario {
             SimulationSpec::Rk4 { step_s, .. } => {
                 Integrator::Rk4 { step: positive(path, "simulation.step_s", step_s)? }
             }
-            SimulationSpec::Dopri5 { rtol, atol, max_step_s, .. }
-            | SimulationSpec::Dop853 { rtol, atol, max_step_s, .. } => {
+            SimulationSpec::Dopri5 { rtol, atol, max_step_s, locate_kinks, .. }
+            | SimulationSpec::Dop853 { rtol, atol, max_step_s, locate_kinks, .. } => {
                 let tol = Tolerances {
                     rtol: positive(path, "simulation.rtol", rtol)?,
                     atol: positive(path, "simulation.atol", atol)?,
@@ -341,6 +341,7 @@ impl Scenario {
                         ));
                     },
                     h_min: Tolerances::default().h_min,
+                    locate_kinks,
                 };
                 if matches!(s, SimulationSpec::Dop853 { .. }) {
                     Integrator::Dop853(tol)

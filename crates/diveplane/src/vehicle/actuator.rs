@@ -90,6 +90,23 @@ impl CamberActuator {
         ((self.clip(command) - applied) / tau).clamp(-self.rate_max, self.rate_max)
     }
 
+    /// The corners of the limits at applied camber `applied` and command `command`, as
+    /// values whose zeros mark them (δ_c = ∓δ_max; the servo's rate at ∓δ'_max), into `out`
+    /// (room for 4); returns how many.
+    pub(crate) fn corners(&self, applied: f64, command: f64, out: &mut [f64]) -> usize {
+        let mut n = 0;
+        if self.max.is_finite() {
+            (out[0], out[1]) = (command + self.max, command - self.max);
+            n = 2;
+        }
+        if let (Some(tau), true) = (self.lag, self.rate_max.is_finite()) {
+            let rate = (self.clip(command) - applied) / tau;
+            (out[n], out[n + 1]) = (rate + self.rate_max, rate - self.rate_max);
+            n += 2;
+        }
+        n
+    }
+
     /// Whether the actuator is at a limit: the command is past δ_max, or the servo is rate-limited.
     pub(crate) fn at_limit(&self, applied: f64, command: f64) -> bool {
         command.abs() > self.max || (self.has_state() && self.rate(applied, command).abs() >= self.rate_max)
@@ -107,6 +124,21 @@ mod tests {
             assert_eq!(a.clip(c).to_bits(), c.to_bits());
             assert!(!a.at_limit(c, c));
         }
+    }
+
+    #[test]
+    fn the_corners_are_where_the_limits_start_to_bind() {
+        let mut g = [0.0; 4];
+        assert_eq!(CamberActuator::ideal().corners(0.0, 0.3, &mut g), 0);
+        let clip_only = CamberActuator::new(Some(0.04), None, None).unwrap();
+        assert_eq!(clip_only.corners(0.0, 0.04, &mut g), 2);
+        assert_eq!(g[1], 0.0, "the command at +max is a corner");
+        // With the servo: 0.01 m away at tau = 0.05 s is 0.2 m/s, twice the rate limit.
+        let servo = CamberActuator::new(Some(0.04), Some(0.1), Some(0.05)).unwrap();
+        assert_eq!(servo.corners(0.0, 0.01, &mut g), 4);
+        assert!((g[3] - 0.1).abs() < 1e-15 && g[2] > 0.0, "{g:?}");
+        servo.corners(0.0, 0.005, &mut g);
+        assert!(g[3].abs() < 1e-15, "0.005 m away is exactly the limit: {g:?}");
     }
 
     #[test]

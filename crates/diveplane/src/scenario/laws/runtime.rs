@@ -5,6 +5,7 @@
 
 use crate::control::{
     AdaptivePredictive, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, LawError, PitchLaw, PitchRequest,
+    MAX_SWITCHING,
 };
 use std::any::Any;
 use std::fmt::Debug;
@@ -68,6 +69,9 @@ impl DepthLaw for ScenarioDepthLaw {
     }
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         self.0.command(input, aux_rates)
+    }
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        self.0.switching(input, out)
     }
 }
 

@@ -15,7 +15,7 @@
 //! adaptive stepper several times the steps. Everything is statically dispatched and the
 //! right-hand side allocates nothing.
 
-use super::integrator::OdeSystem;
+use super::integrator::{OdeSystem, MAX_SWITCHING};
 use super::sampled::{Computer, SampledControl, MAX_DELAY_SAMPLES};
 use crate::control::{
     CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw,
@@ -25,6 +25,7 @@ use crate::disturbance::{Calm, Disturbance};
 use crate::foils::{FoilForcing, FoilPair};
 use crate::vehicle::{CamberActuator, FlowKinematics, Forcing, VehicleModel, STATE_NAMES};
 use diveplane_core::autopilot::Autopilot;
+use diveplane_core::law::MAX_SWITCHING as LAW_SWITCHING;
 
 mod computer;
 mod events;
@@ -456,26 +457,14 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     fn control(&self, t: f64, x: &LoopState, dx: &mut LoopState) -> Result<Control, ControlError> {
         let p = [x[0], x[1], x[2], x[3]];
         let trig = diveplane_core::math::sin_cos(p[3]);
-        let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
+        let (off, gov) = (self.offset(), self.reference_offset());
         let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
         let (command, reference) = match &self.computer {
             // Between ticks the actuator holds the computer's command.
             Some(c) => (c.held, c.reference),
             None => {
-                let target =
-                    self.governor.as_ref().map_or_else(|| self.command.target_depth(), ReferenceGovernor::target);
-                let reference =
-                    self.command.model_reference(&x.as_slice()[gov..len], target, &mut dx.as_mut_slice()[gov..len]);
-                let input = DepthInput {
-                    t,
-                    x: p,
-                    aux: &x.as_slice()[off..gov],
-                    reference,
-                    foil,
-                    camber_max: self.camber.max(),
-                    sin_cos_theta: Some(trig),
-                };
-                (self.depth.command(&input, &mut dx.as_mut_slice()[off..gov])?, reference)
+                let input = self.law_input(t, x, foil, trig, dx);
+                (self.depth.command(&input, &mut dx.as_mut_slice()[off..gov])?, input.reference)
             }
         };
         let applied = if self.camber.has_state() {
@@ -494,6 +483,31 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             disturbance = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
         }
         Ok(Control { command, applied, foil, disturbance, flow, reference, trig })
+    }
+
+    /// What the depth law sees at `(t, x)` (a loop that integrates it), the command model's
+    /// rates going into `dx`.
+    #[inline]
+    fn law_input<'a>(
+        &self,
+        t: f64,
+        x: &'a LoopState,
+        foil: FoilForcing,
+        trig: (f64, f64),
+        dx: &mut LoopState,
+    ) -> DepthInput<'a> {
+        let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
+        let target = self.governor.as_ref().map_or_else(|| self.command.target_depth(), ReferenceGovernor::target);
+        let reference = self.command.model_reference(&x.as_slice()[gov..len], target, &mut dx.as_mut_slice()[gov..len]);
+        DepthInput {
+            t,
+            x: [x[0], x[1], x[2], x[3]],
+            aux: &x.as_slice()[off..gov],
+            reference,
+            foil,
+            camber_max: self.camber.max(),
+            sin_cos_theta: Some(trig),
+        }
     }
 
     /// The plant's rows of the loop's derivative, under the forcing `c` gives.
@@ -557,5 +571,24 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedL
     }
     fn dimension(&self) -> usize {
         self.len
+    }
+    /// The depth law's switching functions (when the loop integrates it) and the camber
+    /// actuator's limit corners; none where the law cannot be evaluated.
+    fn switching(&self, t: f64, x: &LoopState, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        let mut n = 0;
+        if self.computer.is_none() {
+            let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
+            let input = self.law_input(t, x, foil, diveplane_core::math::sin_cos(x[3]), &mut LoopState::zeros());
+            let mut law = [0.0; LAW_SWITCHING];
+            n = self.depth.switching(&input, &mut law).min(LAW_SWITCHING);
+            out[..n].copy_from_slice(&law[..n]);
+        }
+        if self.camber.is_limited() {
+            if let Ok(c) = self.control_only(t, x) {
+                let applied = if self.camber.has_state() { x[4] } else { c.applied };
+                n += self.camber.corners(applied, c.command.delta, &mut out[n..]);
+            }
+        }
+        n
     }
 }

@@ -10,7 +10,7 @@
 // The table keeps Hairer's published digits, beyond f64, so it can be read against his code.
 #![allow(clippy::excessive_precision)]
 
-use super::{combine, eval, initial_step, live, live_mut, stage, step_end, weighted};
+use super::{combine, eval, initial_step, kink, live, live_mut, stage, step_end, weighted};
 use super::{Dense, OdeSystem, Step, StepError, StepStats, Stepper, Tolerances};
 use nalgebra::SVector;
 
@@ -23,12 +23,13 @@ pub struct Dop853 {
     tol: Tolerances,
     h: Option<f64>,
     stats: StepStats,
+    kinks: kink::Kinks,
 }
 
 impl Dop853 {
     /// An adaptive stepper.
     pub fn new(tol: Tolerances) -> Self {
-        Self { tol, h: None, stats: StepStats::default() }
+        Self { tol, h: None, stats: StepStats::default(), kinks: kink::Kinks::default() }
     }
 }
 
@@ -255,12 +256,16 @@ impl<const N: usize> Stepper<N> for Dop853 {
         f: &SVector<f64, N>,
         t_max: f64,
     ) -> Result<Step<N>, StepError<S::Fault>> {
-        let mut h = match self.h {
+        let h = match self.h {
             Some(h) => h,
             None => initial_step(sys, &self.tol, 1.0 / 8.0, t, x, f, &mut self.stats)?,
         };
         let n = sys.dimension().min(N);
         let mut rejected_here = false;
+        // A step ends on a kink seen by the last failed one; after a landing, the next
+        // resumes at the size planned before it.
+        let planned = h;
+        let (mut h, mut resume) = self.kinks.plan(t, h);
         loop {
             if h < self.tol.h_min {
                 return Err(StepError::StepSizeTooSmall { t, h });
@@ -307,7 +312,8 @@ impl<const N: usize> Stepper<N> for Dop853 {
                 let factor = if rejected_here { factor.min(1.0) } else { factor };
                 // Keep the controller's step, not one shortened to hit t_max.
                 let base = if t1 == t_max && hh < h { h } else { hh };
-                self.h = Some((base * factor).min(self.tol.h_max));
+                let next = resume.map_or(base * factor, |r: f64| r.max(base * factor));
+                self.h = Some(next.min(self.tol.h_max));
                 // Dense output coefficients (the rcont of Hairer's DOP853).
                 let kd = [&k1, &k6, &k7, &k8, &k9, &k10, &k11, &k12, &k13, &k14, &k15, &k16];
                 let [r5, r6, r7, r8] = D.map(|d| weighted(n, kd, d, hh));
@@ -324,7 +330,21 @@ impl<const N: usize> Stepper<N> for Dop853 {
             }
             st.rejected += 1;
             rejected_here = true;
-            h = hh * if en.is_finite() { factor.min(1.0) } else { MIN_FACTOR };
+            // The zero is refined on the cubic Hermite interpolant, which needs the failed
+            // step's end derivative (on the chord, the Section C wave's error grew sixfold).
+            let landing = if self.tol.locate_kinks && en.is_finite() && en > kink::MIN_ERROR {
+                let f1 = eval(sys, t1, &x1, st)?;
+                kink::first_zero(sys, t, hh, (x, &x1), |tau| kink::hermite(hh, (x, &k1), (&x1, &f1), tau))
+            } else {
+                None
+            };
+            h = match landing {
+                Some(zeros) => {
+                    resume = Some(planned);
+                    self.kinks.land(t, hh, zeros)
+                }
+                None => hh * if en.is_finite() { factor.min(1.0) } else { MIN_FACTOR },
+            };
         }
     }
     fn stats(&self) -> StepStats {

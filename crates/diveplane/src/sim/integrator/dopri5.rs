@@ -1,7 +1,7 @@
 //! Dormand-Prince 5(4) (Dormand & Prince 1980) with the fourth-order continuous extension of
 //! Hairer, Norsett & Wanner, Solving ODEs I (1993), II.6, as in Hairer's DOPRI5.
 
-use super::{error_norm, eval, initial_step, live, live_mut, stage, step_end, weighted};
+use super::{error_norm, eval, initial_step, kink, live, live_mut, stage, step_end, weighted};
 use super::{Dense, OdeSystem, Step, StepError, StepStats, Stepper, Tolerances};
 use nalgebra::SVector;
 
@@ -14,12 +14,13 @@ pub struct DormandPrince {
     tol: Tolerances,
     h: Option<f64>,
     stats: StepStats,
+    kinks: kink::Kinks,
 }
 
 impl DormandPrince {
     /// An adaptive stepper.
     pub fn new(tol: Tolerances) -> Self {
-        Self { tol, h: None, stats: StepStats::default() }
+        Self { tol, h: None, stats: StepStats::default(), kinks: kink::Kinks::default() }
     }
 }
 
@@ -71,12 +72,16 @@ impl<const N: usize> Stepper<N> for DormandPrince {
         f: &SVector<f64, N>,
         t_max: f64,
     ) -> Result<Step<N>, StepError<S::Fault>> {
-        let mut h = match self.h {
+        let h = match self.h {
             Some(h) => h,
             None => initial_step(sys, &self.tol, 0.2, t, x, f, &mut self.stats)?,
         };
         let n = sys.dimension().min(N);
         let mut rejected_here = false;
+        // A step ends on a kink seen by the last failed one; after a landing, the next
+        // resumes at the size planned before it.
+        let planned = h;
+        let (mut h, mut resume) = self.kinks.plan(t, h);
         loop {
             if h < self.tol.h_min {
                 return Err(StepError::StepSizeTooSmall { t, h });
@@ -104,7 +109,8 @@ impl<const N: usize> Stepper<N> for DormandPrince {
                 let factor = if rejected_here { factor.min(1.0) } else { factor };
                 // Keep the controller's step, not one shortened to hit t_max.
                 let base = if t1 == t_max && hh < h { h } else { hh };
-                self.h = Some((base * factor).min(self.tol.h_max));
+                let next = resume.map_or(base * factor, |r: f64| r.max(base * factor));
+                self.h = Some(next.min(self.tol.h_max));
                 // Dense output coefficients (the rcont of Hairer's DOPRI5).
                 let r5 = weighted(n, [&k1, &k3, &k4, &k5, &k6, &k7], [D1, D3, D4, D5, D6, D7], hh);
                 let (mut r2, mut r3, mut r4) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
@@ -119,7 +125,18 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             }
             st.rejected += 1;
             rejected_here = true;
-            h = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };
+            let landing = if self.tol.locate_kinks && en.is_finite() && en > kink::MIN_ERROR {
+                kink::first_zero(sys, t, hh, (x, &x1), |tau| kink::hermite(hh, (x, &k1), (&x1, &k7), tau))
+            } else {
+                None
+            };
+            h = match landing {
+                Some(zeros) => {
+                    resume = Some(planned);
+                    self.kinks.land(t, hh, zeros)
+                }
+                None => hh * if en.is_finite() { factor.min(1.0) } else { 0.2 },
+            };
         }
     }
     fn stats(&self) -> StepStats {

@@ -4,11 +4,17 @@
 //! A step never passes the `t_max` it is given, so callers can land exactly on
 //! events and the end time. Each step returns the derivative at its end, which
 //! the next step reuses (FSAL) and the sampler uses for Hermite interpolation.
+//!
+//! With [`Tolerances::locate_kinks`], the adaptive pairs also land on kinks: where a
+//! system's [`OdeSystem::switching`] functions change sign across a failed step, the retry
+//! ends on the located zero instead of shrinking by the controller's factor, and the step
+//! after it resumes at the size tried before the kink ([`kink`]).
 
 use nalgebra::SVector;
 
 pub mod dop853;
 pub mod dopri5;
+mod kink;
 
 pub use dop853::Dop853;
 pub use dopri5::DormandPrince;
@@ -24,7 +30,17 @@ pub trait OdeSystem<const N: usize> {
     fn dimension(&self) -> usize {
         N
     }
+    /// Switching functions `g(t, x)` into `out`, returning how many: values whose sign
+    /// changes mark where `f` stops being smooth (a kink, such as the corner of a
+    /// saturation). Steppers that locate kinks end a failed step on their first zero. The
+    /// default has none.
+    fn switching(&self, _t: f64, _x: &SVector<f64, N>, _out: &mut [f64; MAX_SWITCHING]) -> usize {
+        0
+    }
 }
+
+/// The most switching functions a system reports.
+pub const MAX_SWITCHING: usize = 8;
 
 /// Why a step failed.
 #[derive(Debug)]
@@ -304,11 +320,14 @@ pub struct Tolerances {
     pub h_max: f64,
     /// Smallest step (s) before giving up.
     pub h_min: f64,
+    /// Whether a failed step across a kink of the system's switching functions is retried
+    /// to end on the kink (see the module doc).
+    pub locate_kinks: bool,
 }
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { rtol: 1e-8, atol: 1e-10, h_max: f64::INFINITY, h_min: 1e-12 }
+        Self { rtol: 1e-8, atol: 1e-10, h_max: f64::INFINITY, h_min: 1e-12, locate_kinks: false }
     }
 }
 

@@ -11,6 +11,7 @@
 //! their limits, so it can stop integrating while they saturate (anti-windup), but the
 //! plant applies them.
 
+use crate::model::BreadthProfile;
 use core::fmt;
 
 /// The foils' force and moment, as the depth law sees them (Eq. 3).
@@ -120,12 +121,16 @@ pub struct DepthCommand {
     pub output: f64,
     /// The values of [`DepthLaw::diagnostics`], in that order; the rest are zero.
     pub diagnostics: [f64; MAX_DIAGNOSTICS],
+    /// The signed breadth moments `S_0..S_3` the law evaluated at the state's `(w, q)` on
+    /// its [`DepthLaw::crossflow_profile`], if it did: a plant with the same profile at the
+    /// same velocities reuses them.
+    pub breadth_moments: Option<[f64; 4]>,
 }
 
 impl DepthCommand {
     /// Camber `delta` (m) for controlled output `output` (m), without diagnostics.
     pub fn new(delta: f64, output: f64) -> Self {
-        Self { delta, output, diagnostics: [0.0; MAX_DIAGNOSTICS] }
+        Self { delta, output, diagnostics: [0.0; MAX_DIAGNOSTICS], breadth_moments: None }
     }
     /// With the values of [`DepthLaw::diagnostics`] (at most [`MAX_DIAGNOSTICS`]).
     pub fn with_diagnostics(mut self, values: &[f64]) -> Self {
@@ -165,6 +170,11 @@ pub trait DepthLaw {
     /// and a law that cannot be evaluated at `input` reports none.
     fn switching(&self, _input: &DepthInput, _out: &mut [f64; MAX_SWITCHING]) -> usize {
         0
+    }
+    /// The breadth profile whose moments the law evaluates at the state's `(w, q)` and
+    /// returns in [`DepthCommand::breadth_moments`], if any.
+    fn crossflow_profile(&self) -> Option<&BreadthProfile> {
+        None
     }
 }
 

@@ -155,6 +155,36 @@ fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
     assert_eq!((st.accepted, st.rejected, st.rhs_evals), (307, 3, 1862), "{st:?}");
 }
 
+/// The plant reuses the Eq. (56) law's breadth moments only when the law's profile is its
+/// own, and the loop's derivative is the same either way (it is the same arithmetic).
+#[test]
+fn the_plant_reuses_the_laws_breadth_moments_only_on_its_own_profile() {
+    use diveplane::sim::{LoopState, OdeSystem};
+    use diveplane::vehicle::{VehicleModel, VehicleParams};
+    let s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+    let l = s.closed_loop.clone();
+    assert!(l.shares_breadth_moments());
+    let mut x = LoopState::zeros();
+    x.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);
+    let shared = l.rhs(5.0, &x).unwrap();
+    // The same plant with a profile of three stations holding the same breadth: the same
+    // integrals, but not the law's table, so the plant evaluates its own moments.
+    let dir = common::tempdir();
+    let text = std::fs::read_to_string(common::paper_vehicle()).unwrap();
+    let line = text.lines().find(|l| l.starts_with("breadth = ")).unwrap();
+    let stations =
+        "stations = { x = [-0.641, 0.0, 0.641], b = [0.0956, 0.0956, 0.0956], unit = \"m\", source = \"inferred\" }";
+    let path = dir.path().join("three_stations.toml");
+    std::fs::write(&path, text.replace(line, stations)).unwrap();
+    let plant = VehicleModel::new(&VehicleParams::load(&path).unwrap());
+    let own = l.with_plant(plant);
+    assert!(!own.shares_breadth_moments());
+    let separate = own.rhs(5.0, &x).unwrap();
+    for i in 0..9 {
+        assert!((shared[i] - separate[i]).abs() <= 1e-12 * shared[i].abs().max(1e-9), "{i}: {shared} {separate}");
+    }
+}
+
 /// A law with more continuous states than the loop's fixed capacity is refused with the
 /// counts, not a panic.
 #[test]

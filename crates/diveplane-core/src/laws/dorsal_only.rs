@@ -18,7 +18,7 @@
 
 use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SLIDING_VARIABLE};
 use crate::math::dual::{seed, Dual2, Scalar};
-use crate::model::PlantModel;
+use crate::model::{BreadthProfile, PlantModel};
 
 /// The switching function of Eq. (56).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -238,12 +238,17 @@ impl DorsalOnlyLaw {
 
     /// [`Self::lie_terms`] with `(sin theta, cos theta)` of `x[3]` given.
     #[inline]
-    pub fn lie_terms_trig(&self, x: [f64; 4], (sn, cs): (f64, f64)) -> LieTerms {
+    pub fn lie_terms_trig(&self, x: [f64; 4], trig: (f64, f64)) -> LieTerms {
+        self.lie_terms_moments(x, trig, self.model.profile().moments(x[1], x[2]))
+    }
+
+    /// [`Self::lie_terms_trig`] with the signed breadth moments at `(w, q)` given.
+    #[inline]
+    fn lie_terms_moments(&self, x: [f64; 4], (sn, cs): (f64, f64), [s0, s1, s2, s3]: [f64; 4]) -> LieTerms {
         let k = &self.cf;
         let [c0, c1, c2, c3] = self.c_tilde;
         let [_, b1, b2, b3] = self.b;
         let [z, w, q, th] = x;
-        let [s0, s1, s2, s3] = self.model.profile().moments(w, q);
         // Crossflow integrals and their first derivatives (second: 2 S_k with signs below).
         let cf_f = w * w * s0 - 2.0 * w * q * s1 + q * q * s2;
         let cf_g = w * w * s1 - 2.0 * w * q * s2 + q * q * s3;
@@ -344,7 +349,20 @@ impl DorsalOnlyLaw {
         integral: f64,
         reference: &[f64; 4],
     ) -> Result<DorsalOutput, LawError> {
-        let lie = self.lie_terms_trig(*x, sin_cos_theta);
+        self.camber_moments(x, sin_cos_theta, self.model.profile().moments(x[1], x[2]), integral, reference)
+    }
+
+    /// [`Self::camber_trig`] with the signed breadth moments at `(w, q)` given.
+    #[inline]
+    fn camber_moments(
+        &self,
+        x: &[f64; 4],
+        sin_cos_theta: (f64, f64),
+        moments: [f64; 4],
+        integral: f64,
+        reference: &[f64; 4],
+    ) -> Result<DorsalOutput, LawError> {
+        let lie = self.lie_terms_moments(*x, sin_cos_theta, moments);
         if !(lie.b_star.abs() > self.b_star_threshold) {
             return Err(LawError::BStarTooSmall { b_star: lie.b_star, threshold: self.b_star_threshold });
         }
@@ -389,13 +407,18 @@ impl DepthLaw for DorsalOnlyLaw {
     #[inline]
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         let trig = input.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(input.x[3]));
-        let out = self.camber_trig(&input.x, trig, input.aux[0], &input.reference)?;
+        let moments = self.model.profile().moments(input.x[1], input.x[2]);
+        let out = self.camber_moments(&input.x, trig, moments, input.aux[0], &input.reference)?;
         let rate = out.lie.xi[0] - input.reference[0];
         // A larger integral lowers delta by k1 lambda_0 / b* per unit: hold it while the
         // camber is past its limit and integrating would push it further out.
         let pushes_out = out.delta.abs() > input.camber_max && out.delta * rate / out.lie.b_star < 0.0;
         aux_rates[0] = if self.gains.anti_windup && pushes_out { 0.0 } else { rate };
-        Ok(DepthCommand::new(out.delta, out.lie.xi[0]).with_diagnostics(&[out.s, out.lie.b_star]))
+        let command = DepthCommand::new(out.delta, out.lie.xi[0]).with_diagnostics(&[out.s, out.lie.b_star]);
+        Ok(DepthCommand { breadth_moments: Some(moments), ..command })
+    }
+    fn crossflow_profile(&self) -> Option<&BreadthProfile> {
+        Some(self.model.profile())
     }
     /// The corners of the switching term in S, and the crossflow's split point w/q passing
     /// an end of the hull (u = w - x q = 0 at the first or last station): there the signed

@@ -102,7 +102,20 @@ impl PlantModel {
         cf_q: f64,
         sin_cos_theta: (f64, f64),
     ) -> [f64; 4] {
-        let [s0, s1, s2, s3] = self.profile.moments(cf_w, cf_q);
+        self.rhs_given_moments(x, forcing, (cf_w, cf_q), self.profile.moments(cf_w, cf_q), sin_cos_theta)
+    }
+
+    /// [`Self::rhs_moments`] with the signed breadth moments at `(cf_w, cf_q)` given (a law
+    /// on the same profile evaluated them at the same velocities).
+    #[inline]
+    pub fn rhs_given_moments(
+        &self,
+        x: [f64; 4],
+        forcing: Forcing<f64>,
+        (cf_w, cf_q): (f64, f64),
+        [s0, s1, s2, s3]: [f64; 4],
+        sin_cos_theta: (f64, f64),
+    ) -> [f64; 4] {
         let (w2, wq, q2) = (cf_w * cf_w, 2.0 * cf_w * cf_q, cf_q * cf_q);
         let crossflow = (w2 * s0 - wq * s1 + q2 * s2, w2 * s1 - wq * s2 + q2 * s3);
         self.assemble(x, forcing, crossflow, sin_cos_theta)

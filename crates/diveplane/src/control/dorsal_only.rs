@@ -75,4 +75,7 @@ impl DepthLaw for DorsalOnlyController {
     fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
         self.law.switching(input, out)
     }
+    fn crossflow_profile(&self) -> Option<&diveplane_core::model::BreadthProfile> {
+        self.law.crossflow_profile()
+    }
 }

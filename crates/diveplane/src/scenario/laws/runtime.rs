@@ -73,6 +73,9 @@ impl DepthLaw for ScenarioDepthLaw {
     fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
         self.0.switching(input, out)
     }
+    fn crossflow_profile(&self) -> Option<&diveplane_core::model::BreadthProfile> {
+        self.0.crossflow_profile()
+    }
 }
 
 /// A pitch law as a scenario's loop may hold one from outside the file: any [`PitchLaw`]

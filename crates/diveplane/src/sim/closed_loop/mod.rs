@@ -92,6 +92,9 @@ pub struct ClosedLoop<D, P = HeldFoils, W = Calm> {
     computer: Option<Box<Computer<D>>>,
     names: [&'static str; MAX_STATES],
     len: usize,
+    /// Whether the law's crossflow profile is the plant's, so that the plant reuses the
+    /// breadth moments the law evaluated at the same state.
+    shares_moments: bool,
 }
 
 /// The law, the actuator and the disturbance at one instant: what the plant's rows and an
@@ -106,6 +109,8 @@ struct Control {
     reference: [f64; 4],
     /// sin and cos of the pitch, shared by the law and the plant.
     trig: (f64, f64),
+    /// The law's breadth moments at the state's (w, q), when the plant may reuse them.
+    moments: Option<[f64; 4]>,
 }
 
 impl<D: DepthLaw> ClosedLoop<D> {
@@ -138,6 +143,7 @@ impl<D: DepthLaw> ClosedLoop<D> {
             computer: None,
             names: [""; MAX_STATES],
             len: 0,
+            shares_moments: false,
         };
         l.relayout()?;
         Ok(l)
@@ -181,6 +187,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         self.names[4 + act..4 + act + aux.len()].copy_from_slice(aux);
         self.names[len - reference..len].copy_from_slice(&REFERENCE_STATES[..reference]);
         self.len = len;
+        self.shares_moments = self.depth.crossflow_profile().is_some_and(|p| p == self.plant.profile());
         if let Some(c) = self.computer.as_mut() {
             c.autopilot
                 .set_camber_max(self.camber.max())
@@ -218,6 +225,12 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         self.computer = Some(Box::new(Computer::new(autopilot, &control)));
         self.relayout()?;
         Ok(self)
+    }
+
+    /// True when the plant reuses the breadth moments the law evaluated at the same state
+    /// (the law's crossflow profile is the plant's).
+    pub fn shares_breadth_moments(&self) -> bool {
+        self.shares_moments
     }
 
     /// True when a vehicle computer closes the loop at a fixed period.
@@ -280,6 +293,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     /// Replaces the simulated plant (e.g. by the nominal model, to measure a response).
     pub fn with_plant(mut self, plant: VehicleModel) -> Self {
         self.plant = plant;
+        self.shares_moments = self.depth.crossflow_profile().is_some_and(|p| p == self.plant.profile());
         self
     }
 
@@ -322,6 +336,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             computer: self.computer,
             names: self.names,
             len: self.len,
+            shares_moments: self.shares_moments,
         }
     }
 
@@ -342,6 +357,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             computer: self.computer,
             names: self.names,
             len: self.len,
+            shares_moments: self.shares_moments,
         }
     }
 
@@ -363,6 +379,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             computer: self.computer,
             names: self.names,
             len: self.len,
+            shares_moments: self.shares_moments,
         }
     }
 
@@ -482,7 +499,9 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             let d = disturbance;
             disturbance = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
         }
-        Ok(Control { command, applied, foil, disturbance, flow, reference, trig })
+        // On a vehicle computer the held command's moments belong to the last tick's state.
+        let moments = command.breadth_moments.filter(|_| self.shares_moments && self.computer.is_none());
+        Ok(Control { command, applied, foil, disturbance, flow, reference, trig, moments })
     }
 
     /// What the depth law sees at `(t, x)` (a loop that integrates it), the command model's
@@ -518,7 +537,10 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let extra = Forcing { heave: d.heave + c.foil.force, pitch: d.pitch + c.foil.moment, zdot_fluid: d.zdot_fluid };
         let forcing = self.plant.camber_forcing(c.applied, extra);
         let pd = match &c.flow {
-            None => self.plant.rhs_moments(p, forcing, p[1], p[2], c.trig),
+            None => match c.moments {
+                Some(m) => self.plant.rhs_given_moments(p, forcing, (p[1], p[2]), m, c.trig),
+                None => self.plant.rhs_moments(p, forcing, p[1], p[2], c.trig),
+            },
             Some(flow) => self.plant.rhs_in_flow_moments(p, forcing, flow, c.trig),
         };
         dx.as_mut_slice()[..4].copy_from_slice(&pd);

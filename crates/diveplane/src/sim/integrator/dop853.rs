@@ -331,7 +331,7 @@ impl<const N: usize> Stepper<N> for Dop853 {
             st.rejected += 1;
             rejected_here = true;
             // The zero is refined on the cubic Hermite interpolant, which needs the failed
-            // step's end derivative (on the chord, the Section C wave's error grew sixfold).
+            // step's end derivative: one more evaluation where a landing is looked for.
             let landing = if self.tol.locate_kinks && en.is_finite() && en > kink::MIN_ERROR {
                 let f1 = eval(sys, t1, &x1, st)?;
                 kink::first_zero(sys, t, hh, (x, &x1), |tau| kink::hermite(hh, (x, &k1), (&x1, &f1), tau))
@@ -339,10 +339,7 @@ impl<const N: usize> Stepper<N> for Dop853 {
                 None
             };
             h = match landing {
-                Some(zeros) => {
-                    resume = Some(planned);
-                    self.kinks.land(t, hh, zeros)
-                }
+                Some(zeros) => self.kinks.land(t, hh, zeros, (planned, &mut resume)),
                 None => hh * if en.is_finite() { factor.min(1.0) } else { MIN_FACTOR },
             };
         }

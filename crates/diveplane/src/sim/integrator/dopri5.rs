@@ -131,10 +131,7 @@ impl<const N: usize> Stepper<N> for DormandPrince {
                 None
             };
             h = match landing {
-                Some(zeros) => {
-                    resume = Some(planned);
-                    self.kinks.land(t, hh, zeros)
-                }
+                Some(zeros) => self.kinks.land(t, hh, zeros, (planned, &mut resume)),
                 None => hh * if en.is_finite() { factor.min(1.0) } else { 0.2 },
             };
         }

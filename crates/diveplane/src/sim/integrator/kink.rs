@@ -53,9 +53,17 @@ impl Kinks {
     }
 
     /// After a failed step of size `hh` from `t` with zeros at fractions `first` and
-    /// `later` of it: the size of the retry, ending on the first.
-    pub(super) fn land(&mut self, t: f64, hh: f64, (first, later): (f64, Option<f64>)) -> f64 {
+    /// `later` of it: the size of the retry, ending on the first; the step after it is to
+    /// resume at `planned`.
+    pub(super) fn land(
+        &mut self,
+        t: f64,
+        hh: f64,
+        (first, later): (f64, Option<f64>),
+        (planned, resume): (f64, &mut Option<f64>),
+    ) -> f64 {
         self.next = later.map(|l| t + l * hh);
+        *resume = Some(planned);
         first * hh
     }
 }

@@ -8,7 +8,7 @@
 //! With [`Tolerances::locate_kinks`], the adaptive pairs also land on kinks: where a
 //! system's [`OdeSystem::switching`] functions change sign across a failed step, the retry
 //! ends on the located zero instead of shrinking by the controller's factor, and the step
-//! after it resumes at the size tried before the kink ([`kink`]).
+//! after it resumes at the size tried before the kink (`kink.rs`).
 
 use nalgebra::SVector;
 

@@ -213,7 +213,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Method::Dopri5, requires = "rtol")]
         method: Method,
         /// With --rtol: end failed steps on the law's and the actuator's corners (the file key
-        /// `simulation.locate_kinks`).
+        /// `simulation.locate_kinks`, which --rtol, replacing the file's integrator, drops).
         #[arg(long, requires = "rtol")]
         locate_kinks: bool,
         /// What each run computes at its output samples.

@@ -123,9 +123,10 @@ fn wave_solver_statistics_are_pinned() {
 /// Landing on kinks (`simulation.locate_kinks`) on the same wave: twice a wave period S
 /// crosses its boundary layer (2 eps wide) in about 5 ms, and the crossflow's split point
 /// w/q passes the hull's ends, so a step across them fails. Ending the retry on the located
-/// corner takes Dormand-Prince from 13,130 evaluations to 11,240 and DOP853 from 33,753 to
-/// 20,782, and keeps z closer to a tight reference than without (DOP853 at rtol 1e-11, which
-/// Dormand-Prince at 1e-11 with kinks located meets to 5e-12 m).
+/// corner takes Dormand-Prince from 13,130 evaluations to 11,240 (and 605 evaluations of the
+/// switching functions) and DOP853 from 33,753 to 20,398 (and 1,333). Dormand-Prince's z comes
+/// closer to a tight reference (DOP853 at rtol 1e-11, which Dormand-Prince at 1e-11 with
+/// kinks located meets to 5e-12 m); DOP853's stays within the tolerance.
 #[test]
 fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
     let base = Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
@@ -146,27 +147,58 @@ fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
     let (e_plain, e_located) = (z_error(&plain), z_error(&located));
     assert!(e_located < e_plain && e_located < 1e-6, "{e_located:e} against {e_plain:e}");
     let dop853 = with(Integrator::Dop853(tol(true)));
-    assert_eq!(counts(&dop853), (964, 530, 20782));
+    assert_eq!(counts(&dop853), (972, 487, 20398));
     assert!(z_error(&dop853) < 1e-6, "{:e}", z_error(&dop853));
-    // Calm water has no corner the state crosses: Fig. 3 at rtol 1e-8 is unchanged.
-    let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
-    s.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, locate_kinks: true, ..Default::default() });
-    let st = s.run().unwrap().stats;
-    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (307, 3, 1862), "{st:?}");
+    // Calm water has no corner the state crosses: Fig. 3 at rtol 1e-8 is unchanged, to the bit.
+    let fig3 = |locate_kinks| {
+        let mut s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+        s.integrator = Integrator::Dopri5(Tolerances { rtol: 1e-8, atol: 1e-10, locate_kinks, ..Default::default() });
+        s.run().unwrap()
+    };
+    let (off, on) = (fig3(false), fig3(true));
+    assert_eq!(counts(&on), (307, 3, 1862));
+    let bits = |r: &diveplane::scenario::RunResult| -> Vec<[u64; 3]> {
+        r.samples.iter().map(|s| [s.z.to_bits(), s.delta.to_bits(), s.diagnostics[0].to_bits()]).collect()
+    };
+    assert_eq!(bits(&off), bits(&on));
 }
 
 /// The plant reuses the Eq. (56) law's breadth moments only when the law's profile is its
-/// own, and the loop's derivative is the same either way (it is the same arithmetic).
+/// own, and the loop's derivative has the same bits as when the plant evaluates them itself
+/// (a wrapper of the same law that does not name its profile), and the same values on a
+/// plant whose table differs (three stations, the same breadth).
 #[test]
 fn the_plant_reuses_the_laws_breadth_moments_only_on_its_own_profile() {
-    use diveplane::sim::{LoopState, OdeSystem};
+    use diveplane::control::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
+    use diveplane::sim::{ClosedLoop, LoopState, OdeSystem};
     use diveplane::vehicle::{VehicleModel, VehicleParams};
+    /// The same law, silent about its profile.
+    #[derive(Clone, Debug)]
+    struct Silent(diveplane::scenario::ScenarioDepthLaw);
+    impl DepthLaw for Silent {
+        fn name(&self) -> &'static str {
+            self.0.name()
+        }
+        fn aux_names(&self) -> &'static [&'static str] {
+            self.0.aux_names()
+        }
+        fn diagnostics(&self) -> &'static [Diagnostic] {
+            self.0.diagnostics()
+        }
+        fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
+            self.0.command(input, aux_rates)
+        }
+    }
     let s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
     let l = s.closed_loop.clone();
     assert!(l.shares_breadth_moments());
     let mut x = LoopState::zeros();
     x.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);
     let shared = l.rhs(5.0, &x).unwrap();
+    let silent = ClosedLoop::new(l.plant().clone(), Silent(l.depth_law().clone()), *l.command()).unwrap();
+    assert!(!silent.shares_breadth_moments());
+    let own = silent.rhs(5.0, &x).unwrap();
+    assert_eq!(shared.map(f64::to_bits), own.map(f64::to_bits));
     // The same plant with a profile of three stations holding the same breadth: the same
     // integrals, but not the law's table, so the plant evaluates its own moments.
     let dir = common::tempdir();
@@ -177,9 +209,9 @@ fn the_plant_reuses_the_laws_breadth_moments_only_on_its_own_profile() {
     let path = dir.path().join("three_stations.toml");
     std::fs::write(&path, text.replace(line, stations)).unwrap();
     let plant = VehicleModel::new(&VehicleParams::load(&path).unwrap());
-    let own = l.with_plant(plant);
-    assert!(!own.shares_breadth_moments());
-    let separate = own.rhs(5.0, &x).unwrap();
+    let other = l.with_plant(plant);
+    assert!(!other.shares_breadth_moments());
+    let separate = other.rhs(5.0, &x).unwrap();
     for i in 0..9 {
         assert!((shared[i] - separate[i]).abs() <= 1e-12 * shared[i].abs().max(1e-9), "{i}: {shared} {separate}");
     }

@@ -276,7 +276,7 @@ pub enum SimulationSpec {
         #[serde(default = "default_max_step")]
         max_step_s: f64,
         /// End a failed step on the first corner of the law or the actuator it crossed
-        /// (default false; docs/integrators.md).
+        /// (default false; docs/formats.md).
         #[serde(default)]
         locate_kinks: bool,
     },
@@ -297,7 +297,7 @@ pub enum SimulationSpec {
         #[serde(default = "default_max_step")]
         max_step_s: f64,
         /// End a failed step on the first corner of the law or the actuator it crossed
-        /// (default false; docs/integrators.md).
+        /// (default false; docs/formats.md).
         #[serde(default)]
         locate_kinks: bool,
     },

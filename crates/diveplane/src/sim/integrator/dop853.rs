@@ -332,16 +332,16 @@ impl<const N: usize> Stepper<N> for Dop853 {
             rejected_here = true;
             // The zero is refined on the cubic Hermite interpolant, which needs the failed
             // step's end derivative: one more evaluation where a landing is looked for.
+            // A fault there only means no landing: the controller then retries as before.
             let landing = if self.tol.locate_kinks && en.is_finite() && en > kink::MIN_ERROR {
-                let f1 = eval(sys, t1, &x1, st)?;
-                kink::first_zero(sys, t, hh, (x, &x1), |tau| kink::hermite(hh, (x, &k1), (&x1, &f1), tau))
+                eval(sys, t1, &x1, st).ok().and_then(|f1| {
+                    kink::first_zero(sys, t, hh, (x, &x1), |tau| kink::hermite(hh, (x, &k1), (&x1, &f1), tau))
+                })
             } else {
                 None
             };
-            h = match landing {
-                Some(zeros) => self.kinks.land(t, hh, zeros, (planned, &mut resume)),
-                None => hh * if en.is_finite() { factor.min(1.0) } else { MIN_FACTOR },
-            };
+            let shrunk = hh * if en.is_finite() { factor.min(1.0) } else { MIN_FACTOR };
+            h = self.kinks.retry(t, hh, landing, (planned, &mut resume), shrunk);
         }
     }
     fn stats(&self) -> StepStats {

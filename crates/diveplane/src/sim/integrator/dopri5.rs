@@ -130,10 +130,8 @@ impl<const N: usize> Stepper<N> for DormandPrince {
             } else {
                 None
             };
-            h = match landing {
-                Some(zeros) => self.kinks.land(t, hh, zeros, (planned, &mut resume)),
-                None => hh * if en.is_finite() { factor.min(1.0) } else { 0.2 },
-            };
+            let shrunk = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };
+            h = self.kinks.retry(t, hh, landing, (planned, &mut resume), shrunk);
         }
     }
     fn stats(&self) -> StepStats {

@@ -30,9 +30,9 @@ const MAX_FRACTION: f64 = 0.95;
 /// corner for the stepper: a step across it so near its start stays accurate.
 const APART: f64 = 0.05;
 
-/// Illinois (modified regula falsi) refinements of the first zero, each one evaluation of
-/// the switching functions on the step's interpolant (on the Section C wave, more than one
-/// moved no step).
+/// Regula falsi refinements of the first zero, each one evaluation of the switching
+/// functions on the step's interpolant (on the Section C wave, more than one moved no step;
+/// from the second on, an end kept twice is halved, the Illinois rule).
 const REFINEMENTS: usize = 1;
 
 /// What a stepper remembers of the kinks it found: the time of a zero seen beyond the one
@@ -52,19 +52,29 @@ impl Kinks {
         }
     }
 
-    /// After a failed step of size `hh` from `t` with zeros at fractions `first` and
-    /// `later` of it: the size of the retry, ending on the first; the step after it is to
-    /// resume at `planned`.
-    pub(super) fn land(
+    /// The size of the retry after a failed step of size `hh` from `t`: with zeros at the
+    /// fractions `(first, later)` of it, ending on the first, the step after it to resume at
+    /// `planned`; without, the controller's `shrunk` size, and no resuming (the retry failed
+    /// on smooth ground).
+    pub(super) fn retry(
         &mut self,
         t: f64,
         hh: f64,
-        (first, later): (f64, Option<f64>),
+        zeros: Option<(f64, Option<f64>)>,
         (planned, resume): (f64, &mut Option<f64>),
+        shrunk: f64,
     ) -> f64 {
-        self.next = later.map(|l| t + l * hh);
-        *resume = Some(planned);
-        first * hh
+        match zeros {
+            Some((first, later)) => {
+                self.next = later.map(|l| t + l * hh);
+                *resume = Some(planned);
+                first * hh
+            }
+            None => {
+                *resume = None;
+                shrunk
+            }
+        }
     }
 }
 
@@ -80,7 +90,12 @@ pub(super) fn first_zero<S: OdeSystem<N>, const N: usize>(
     at: impl Fn(f64) -> SVector<f64, N>,
 ) -> Option<(f64, Option<f64>)> {
     let (mut g0, mut g1) = ([0.0; MAX_SWITCHING], [0.0; MAX_SWITCHING]);
-    let n = sys.switching(t, x, &mut g0).min(sys.switching(t + h, x1, &mut g1));
+    // The functions are matched by position: ends that report different sets (a law that
+    // cannot be evaluated at one of them) are not compared.
+    let n = sys.switching(t, x, &mut g0);
+    if sys.switching(t + h, x1, &mut g1) != n {
+        return None;
+    }
     // The sign changes by linear interpolation between the ends, earliest first.
     let mut zeros = [(0, f64::INFINITY); MAX_SWITCHING];
     let mut found = 0;
@@ -117,7 +132,7 @@ pub(super) fn first_zero<S: OdeSystem<N>, const N: usize>(
         kept_low = Some(!low_side);
         tau = lo + (hi - lo) * g_lo / (g_lo - g_hi);
     }
-    let later = zeros.iter().map(|z| z.1).find(|&l| l > tau + APART && l < 1.0);
+    let later = zeros.iter().filter(|z| z.0 != i).map(|z| z.1).find(|&l| l > tau + APART && l < 1.0);
     (MIN_FRACTION..=MAX_FRACTION).contains(&tau).then_some((tau, later))
 }
 

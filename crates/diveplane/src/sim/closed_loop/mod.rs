@@ -15,21 +15,20 @@
 //! adaptive stepper several times the steps. Everything is statically dispatched and the
 //! right-hand side allocates nothing.
 
-use super::integrator::{OdeSystem, MAX_SWITCHING};
 use super::sampled::{Computer, SampledControl, MAX_DELAY_SAMPLES};
 use crate::control::{
-    CommandGenerator, ControlError, DepthCommand, DepthInput, DepthLaw, Diagnostic, HeldFoils, PitchLaw,
-    ReferenceGovernor, MAX_DIAGNOSTICS, MAX_ESTIMATES,
+    CommandGenerator, ControlError, DepthLaw, Diagnostic, HeldFoils, PitchLaw, ReferenceGovernor, MAX_DIAGNOSTICS,
+    MAX_ESTIMATES,
 };
 use crate::disturbance::{Calm, Disturbance};
-use crate::foils::{FoilForcing, FoilPair};
-use crate::vehicle::{CamberActuator, FlowKinematics, Forcing, VehicleModel, STATE_NAMES};
+use crate::foils::FoilPair;
+use crate::vehicle::{CamberActuator, VehicleModel, STATE_NAMES};
 use diveplane_core::autopilot::Autopilot;
-use diveplane_core::law::MAX_SWITCHING as LAW_SWITCHING;
 
 mod computer;
 mod events;
 mod record;
+mod rhs;
 mod run;
 use nalgebra::SVector;
 pub use record::{CycleLog, Sample};
@@ -95,22 +94,6 @@ pub struct ClosedLoop<D, P = HeldFoils, W = Calm> {
     /// Whether the law's crossflow profile is the plant's, so that the plant reuses the
     /// breadth moments the law evaluated at the same state.
     shares_moments: bool,
-}
-
-/// The law, the actuator and the disturbance at one instant: what the plant's rows and an
-/// output sample need.
-struct Control {
-    command: DepthCommand,
-    applied: f64,
-    foil: FoilForcing,
-    /// The disturbance's load on the body, flow excitation included, and the fluid's velocity.
-    disturbance: Forcing<f64>,
-    flow: Option<FlowKinematics>,
-    reference: [f64; 4],
-    /// sin and cos of the pitch, shared by the law and the plant.
-    trig: (f64, f64),
-    /// The law's breadth moments at the state's (w, q), when the plant may reuse them.
-    moments: Option<[f64; 4]>,
 }
 
 impl<D: DepthLaw> ClosedLoop<D> {
@@ -466,151 +449,5 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             self.command.model_initial(&mut x.as_mut_slice()[r..self.len]);
         }
         x
-    }
-
-    /// The law, the actuator and the disturbance at `(t, x)`. The rates of the law's and the
-    /// command model's states go into `dx` (the plant's rows are left to [`Self::plant_rates`]).
-    #[inline]
-    fn control(&self, t: f64, x: &LoopState, dx: &mut LoopState) -> Result<Control, ControlError> {
-        let p = [x[0], x[1], x[2], x[3]];
-        let trig = diveplane_core::math::sin_cos(p[3]);
-        let (off, gov) = (self.offset(), self.reference_offset());
-        let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
-        let (command, reference) = match &self.computer {
-            // Between ticks the actuator holds the computer's command.
-            Some(c) => (c.held, c.reference),
-            None => {
-                let input = self.law_input(t, x, foil, trig, dx);
-                (self.depth.command(&input, &mut dx.as_mut_slice()[off..gov])?, input.reference)
-            }
-        };
-        let applied = if self.camber.has_state() {
-            dx[4] = self.camber.rate(x[4], command.delta);
-            x[4]
-        } else {
-            self.camber.clip(command.delta)
-        };
-        let mut disturbance = self.disturbance.at(t, p[0]);
-        let flow = self.disturbance.flow(t, p[0]);
-        if let Some(flow) = &flow {
-            // Reported as the load on the body held in the moving frame, and the fluid's
-            // velocity; the plant's kinematics do not add it (docs/waves.md).
-            let (heave, pitch) = self.plant.flow_excitation(flow);
-            let d = disturbance;
-            disturbance = Forcing { heave: d.heave + heave, pitch: d.pitch + pitch, zdot_fluid: d.zdot_fluid + flow.w };
-        }
-        // On a vehicle computer the held command's moments belong to the last tick's state.
-        let moments = command.breadth_moments.filter(|_| self.shares_moments && self.computer.is_none());
-        Ok(Control { command, applied, foil, disturbance, flow, reference, trig, moments })
-    }
-
-    /// What the depth law sees at `(t, x)` (a loop that integrates it), the command model's
-    /// rates going into `dx`.
-    #[inline]
-    fn law_input<'a>(
-        &self,
-        t: f64,
-        x: &'a LoopState,
-        foil: FoilForcing,
-        trig: (f64, f64),
-        dx: &mut LoopState,
-    ) -> DepthInput<'a> {
-        let (off, gov, len) = (self.offset(), self.reference_offset(), self.len);
-        let target = self.governor.as_ref().map_or_else(|| self.command.target_depth(), ReferenceGovernor::target);
-        let reference = self.command.model_reference(&x.as_slice()[gov..len], target, &mut dx.as_mut_slice()[gov..len]);
-        DepthInput {
-            t,
-            x: [x[0], x[1], x[2], x[3]],
-            aux: &x.as_slice()[off..gov],
-            reference,
-            foil,
-            camber_max: self.camber.max(),
-            sin_cos_theta: Some(trig),
-        }
-    }
-
-    /// The plant's rows of the loop's derivative, under the forcing `c` gives.
-    #[inline]
-    fn plant_rates(&self, x: &LoopState, c: &Control, dx: &mut LoopState) {
-        let p = [x[0], x[1], x[2], x[3]];
-        let d = &c.disturbance;
-        let extra = Forcing { heave: d.heave + c.foil.force, pitch: d.pitch + c.foil.moment, zdot_fluid: d.zdot_fluid };
-        let forcing = self.plant.camber_forcing(c.applied, extra);
-        let pd = match &c.flow {
-            None => match c.moments {
-                Some(m) => self.plant.rhs_given_moments(p, forcing, (p[1], p[2]), m, c.trig),
-                None => self.plant.rhs_moments(p, forcing, p[1], p[2], c.trig),
-            },
-            Some(flow) => self.plant.rhs_in_flow_moments(p, forcing, flow, c.trig),
-        };
-        dx.as_mut_slice()[..4].copy_from_slice(&pd);
-    }
-
-    /// [`Self::control`] alone, for samples and events (the rates it writes are dropped).
-    fn control_only(&self, t: f64, x: &LoopState) -> Result<Control, ControlError> {
-        self.control(t, x, &mut LoopState::zeros())
-    }
-
-    /// The output sample at time `t` and loop state `x`.
-    pub fn sample(&self, t: f64, x: &LoopState) -> Result<Sample, ControlError> {
-        let ev = self.control_only(t, x)?;
-        let (st, tip) = match &self.foils {
-            Some(f) => (self.cycles.st, self.cycles.st.map(|s| f.tip_travel(s))),
-            None => ([0.0; 2], [0.0; 2]),
-        };
-        Ok(Sample {
-            t,
-            z: x[0],
-            w: x[1],
-            q: x[2],
-            theta: x[3],
-            z_a: ev.command.output,
-            y_r: ev.reference[0],
-            y_cmd: if self.governor.is_some() { self.command.reference(t)[0] } else { ev.reference[0] },
-            delta: ev.applied,
-            delta_cmd: ev.command.delta,
-            camber_at_limit: self.camber.at_limit(ev.applied, ev.command.delta),
-            diagnostics: ev.command.diagnostics,
-            f_d: ev.disturbance.heave,
-            m_d: ev.disturbance.pitch,
-            zdot_f: ev.disturbance.zdot_fluid,
-            f_p: ev.foil.force,
-            m_p: ev.foil.moment,
-            st,
-            tip,
-            theta_star: if self.foils.is_some() { self.setpoint.at(t) } else { 0.0 },
-        })
-    }
-}
-
-impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedLoop<D, P, W> {
-    type Fault = ControlError;
-    fn rhs(&self, t: f64, x: &LoopState) -> Result<LoopState, ControlError> {
-        let mut dx = LoopState::zeros();
-        let c = self.control(t, x, &mut dx)?;
-        self.plant_rates(x, &c, &mut dx);
-        Ok(dx)
-    }
-    fn dimension(&self) -> usize {
-        self.len
-    }
-    /// The depth law's switching functions (when the loop integrates it) and the camber
-    /// actuator's limit corners; none where the law cannot be evaluated.
-    fn switching(&self, t: f64, x: &LoopState, out: &mut [f64; MAX_SWITCHING]) -> usize {
-        let mut n = 0;
-        if self.computer.is_none() {
-            let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
-            let input = self.law_input(t, x, foil, diveplane_core::math::sin_cos(x[3]), &mut LoopState::zeros());
-            let mut law = [0.0; LAW_SWITCHING];
-            n = self.depth.switching(&input, &mut law).min(LAW_SWITCHING);
-            out[..n].copy_from_slice(&law[..n]);
-        }
-        if self.camber.is_limited() {
-            if let Ok(c) = self.control_only(t, x) {
-                let applied = if self.camber.has_state() { x[4] } else { c.applied };
-                n += self.camber.corners(applied, c.command.delta, &mut out[n..]);
-            }
-        }
-        n
     }
 }

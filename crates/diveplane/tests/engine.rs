@@ -163,6 +163,31 @@ fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
     assert_eq!(bits(&off), bits(&on));
 }
 
+/// Eq. (13)'s switching functions are the corners of its sat(S/phi): S + phi and S - phi,
+/// with S the law's own sliding variable and phi the file's `boundary_layer_m_s` (0.02 m/s
+/// in scenarios/combined/waves_minus25.toml).
+#[test]
+fn the_eq13_switching_functions_are_its_boundary_layers_corners() {
+    use diveplane::control::{DepthInput, DepthLaw, FoilForcing, MAX_SWITCHING};
+    let s = Scenario::load(&common::root().join("scenarios/combined/waves_minus25.toml")).unwrap();
+    let law = s.closed_loop.depth_law();
+    assert_eq!(law.name(), "adaptive_sliding");
+    let input = DepthInput {
+        t: 3.0,
+        x: [0.4, 0.02, 0.05, 0.01],          // z m, w m/s, q rad/s, theta rad
+        aux: &[0.1, -0.2, 0.3, 0.01, -0.02], // eta^ (w, q, theta) and F^_d1, F^_d2, the law's units
+        reference: [0.5, 0.1, 0.0, 0.0],
+        foil: FoilForcing::default(),
+        camber_max: f64::INFINITY,
+        sin_cos_theta: None,
+    };
+    let mut g = [0.0; MAX_SWITCHING];
+    assert_eq!(law.switching(&input, &mut g), 2);
+    let s_law = law.command(&input, &mut [0.0; 5]).unwrap().diagnostics[0];
+    let phi = 0.02;
+    assert!((g[0] - (s_law + phi)).abs() < 1e-15 && (g[1] - (s_law - phi)).abs() < 1e-15, "{g:?}, S = {s_law}");
+}
+
 /// The plant reuses the Eq. (56) law's breadth moments only when the law's profile is its
 /// own, and the loop's derivative has the same bits as when the plant evaluates them itself
 /// (a wrapper of the same law that does not name its profile), and the same values on a

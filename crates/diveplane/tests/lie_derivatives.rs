@@ -185,7 +185,7 @@ fn the_switching_functions_vanish_on_the_laws_corners() {
         camber_max: f64::INFINITY,
         sin_cos_theta: None,
     };
-    let x = [0.4, 0.02, 0.05, 0.01];
+    let x = [0.4, 0.02, 0.05, 0.01]; // z m, w m/s, q rad/s, theta rad
     let mut g = [0.0; MAX_SWITCHING];
     assert_eq!(c.switching(&input(x), &mut g), 4);
     let s = c.command(&input(x), &mut [0.0]).unwrap().diagnostics[0];

@@ -124,6 +124,14 @@ impl AdaptiveSlidingLaw {
         &self.gains
     }
 
+    /// `(e', S)` of Eq. (9) at plant state `x` with `(sin theta, cos theta)` and reference
+    /// `[y_r, y_r', ...]`: `e' = -U sin theta + w cos theta - y_r'`, `S = e' + lambda e`.
+    fn surface(&self, x: &[f64; 4], (s_th, c_th): (f64, f64), reference: &[f64; 4]) -> (f64, f64) {
+        let e = x[0] - reference[0];
+        let e_dot = -self.model.speed * s_th + x[1] * c_th - reference[1];
+        (e_dot, e_dot + self.gains.lambda * e)
+    }
+
     /// Eq. (13) and (17) at time `t`, plant state `x`, estimates `est`, reference
     /// `[y_r, y_r', y_r'', y_r''']`, and the foils' known force f_p (N) and moment m_p (N m).
     pub fn law(
@@ -134,13 +142,11 @@ impl AdaptiveSlidingLaw {
         reference: &[f64; 4],
         foil: (f64, f64),
     ) -> SlidingOutput {
-        let [z, w, q, theta] = *x;
+        let [_, w, q, theta] = *x;
         let (s_th, c_th) = sin_cos(theta);
         let u = self.model.speed;
         let g = &self.gains;
-        let e = z - reference[0];
-        let e_dot = -u * s_th + w * c_th - reference[1];
-        let s = e_dot + g.lambda * e;
+        let (e_dot, s) = self.surface(x, (s_th, c_th), reference);
         let w_dot = self.model.rhs(*x, Forcing { heave: foil.0, pitch: foil.1, zdot_fluid: 0.0 })[1];
         let kinematic = -u * q * c_th - w * q * s_th - reference[2] + g.lambda * e_dot;
         let alpha = w_dot / self.b21 + kinematic / (self.b21 * c_th);
@@ -201,10 +207,7 @@ impl DepthLaw for AdaptiveSlidingLaw {
     }
     /// The corners of sat(S/phi) at S = -phi and S = +phi, or the jump of sgn(S) at S = 0.
     fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
-        let [z, w, _, theta] = input.x;
-        let (s_th, c_th) = sin_cos(theta);
-        let e = z - input.reference[0];
-        let s = -self.model.speed * s_th + w * c_th - input.reference[1] + self.gains.lambda * e;
+        let (_, s) = self.surface(&input.x, sin_cos(input.x[3]), &input.reference);
         match self.gains.boundary_layer {
             Some(phi) => {
                 (out[0], out[1]) = (s + phi, s - phi);

@@ -27,7 +27,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         } else {
             self.camber.clip(self.computer.as_ref().map_or(0.0, |c| c.held.delta))
         };
-        let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
+        let foil = self.foil_forcing(t);
         let adapted = self.depth.adapted();
         let command = self.command;
         let disturbance = &self.disturbance;

@@ -170,7 +170,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         self.names[4 + act..4 + act + aux.len()].copy_from_slice(aux);
         self.names[len - reference..len].copy_from_slice(&REFERENCE_STATES[..reference]);
         self.len = len;
-        self.shares_moments = self.depth.crossflow_profile().is_some_and(|p| p == self.plant.profile());
+        self.shares_moments = self.law_has_the_plants_profile();
         if let Some(c) = self.computer.as_mut() {
             c.autopilot
                 .set_camber_max(self.camber.max())
@@ -208,6 +208,10 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         self.computer = Some(Box::new(Computer::new(autopilot, &control)));
         self.relayout()?;
         Ok(self)
+    }
+
+    fn law_has_the_plants_profile(&self) -> bool {
+        self.depth.crossflow_profile().is_some_and(|p| p == self.plant.profile())
     }
 
     /// True when the plant reuses the breadth moments the law evaluated at the same state
@@ -276,7 +280,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     /// Replaces the simulated plant (e.g. by the nominal model, to measure a response).
     pub fn with_plant(mut self, plant: VehicleModel) -> Self {
         self.plant = plant;
-        self.shares_moments = self.depth.crossflow_profile().is_some_and(|p| p == self.plant.profile());
+        self.shares_moments = self.law_has_the_plants_profile();
         self
     }
 

@@ -35,7 +35,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let p = [x[0], x[1], x[2], x[3]];
         let trig = diveplane_core::math::sin_cos(p[3]);
         let (off, gov) = (self.offset(), self.reference_offset());
-        let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
+        let foil = self.foil_forcing(t);
         let (command, reference) = match &self.computer {
             // Between ticks the actuator holds the computer's command.
             Some(c) => (c.held, c.reference),
@@ -62,6 +62,11 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         // On a vehicle computer the held command's moments belong to the last tick's state.
         let moments = command.breadth_moments.filter(|_| self.shares_moments && self.computer.is_none());
         Ok(Control { command, applied, foil, disturbance, flow, reference, trig, moments })
+    }
+
+    /// The foils' forcing at `t` in the current flap cycle (zero without foils).
+    pub(super) fn foil_forcing(&self, t: f64) -> FoilForcing {
+        self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default()
     }
 
     /// What the depth law sees at `(t, x)` (a loop that integrates it), the command model's
@@ -155,21 +160,31 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> OdeSystem<MAX_STATES> for ClosedL
         self.len
     }
     /// The depth law's switching functions (when the loop integrates it) and the camber
-    /// actuator's limit corners; none where the law cannot be evaluated.
+    /// actuator's limit corners, from one evaluation of the law; none where it cannot be
+    /// evaluated.
     fn switching(&self, t: f64, x: &LoopState, out: &mut [f64; MAX_SWITCHING]) -> usize {
         let mut n = 0;
-        if self.computer.is_none() {
-            let foil = self.foils.as_ref().map(|f| f.forcing(t, self.cycles.st)).unwrap_or_default();
-            let input = self.law_input(t, x, foil, diveplane_core::math::sin_cos(x[3]), &mut LoopState::zeros());
-            let mut law = [0.0; LAW_SWITCHING];
-            n = self.depth.switching(&input, &mut law).min(LAW_SWITCHING);
-            out[..n].copy_from_slice(&law[..n]);
-        }
-        if self.camber.is_limited() {
-            if let Ok(c) = self.control_only(t, x) {
-                let applied = if self.camber.has_state() { x[4] } else { c.applied };
-                n += self.camber.corners(applied, c.command.delta, &mut out[n..]);
+        let command = match &self.computer {
+            Some(c) => c.held.delta,
+            None => {
+                let mut rates = LoopState::zeros();
+                let input = self.law_input(t, x, self.foil_forcing(t), diveplane_core::math::sin_cos(x[3]), &mut rates);
+                let mut law = [0.0; LAW_SWITCHING];
+                n = self.depth.switching(&input, &mut law).min(LAW_SWITCHING);
+                out[..n].copy_from_slice(&law[..n]);
+                if !self.camber.is_limited() {
+                    return n;
+                }
+                let (off, gov) = (self.offset(), self.reference_offset());
+                match self.depth.command(&input, &mut rates.as_mut_slice()[off..gov]) {
+                    Ok(c) => c.delta,
+                    Err(_) => return n,
+                }
             }
+        };
+        if self.camber.is_limited() {
+            let applied = if self.camber.has_state() { x[4] } else { self.camber.clip(command) };
+            n += self.camber.corners(applied, command, &mut out[n..]);
         }
         n
     }

@@ -18,7 +18,9 @@
 
 use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SLIDING_VARIABLE};
 use crate::math::dual::{seed, Dual2, Scalar};
+use crate::math::lanes::Lanes;
 use crate::model::{BreadthProfile, PlantModel};
+use core::ops::{Add, Mul, Sub};
 
 /// The switching function of Eq. (56).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,33 +99,34 @@ impl Default for DorsalOnlyGains {
     }
 }
 
-/// The Lie-derivative terms of Eq. (49)-(50) at one state.
+/// The Lie-derivative terms of Eq. (49)-(50) at one state (or, with `T` = `F64x4`, at the
+/// states of four runs).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LieTerms {
+pub struct LieTerms<T = f64> {
     /// `[xi_1, xi_2, xi_3]` = `[z_a, z_a', z_a'']` of the design model.
-    pub xi: [f64; 3],
+    pub xi: [T; 3],
     /// a*(x) = L_f³ (C~x).
-    pub a_star: f64,
+    pub a_star: T,
     /// b*(x) = L_b L_f² (C~x).
-    pub b_star: f64,
+    pub b_star: T,
     /// psi_u(x) = L_b L_f (C~x), neglected by the design (Eq. 51).
-    pub psi_u: f64,
+    pub psi_u: T,
 }
 
-/// One evaluation of the law.
+/// One evaluation of the law (per lane with `T` = `F64x4`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DorsalOutput {
+pub struct DorsalOutput<T = f64> {
     /// Camber the law asks for (m).
-    pub delta: f64,
+    pub delta: T,
     /// Sliding variable S of Eq. (52).
-    pub s: f64,
+    pub s: T,
     /// The Lie terms used.
-    pub lie: LieTerms,
+    pub lie: LieTerms<T>,
 }
 
 /// The run-time law of Eq. (56) on a nominal model. The `diveplane` crate designs it (C~ and
 /// b from the linear analysis of Eq. 40-46) and checks its gains.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct DorsalOnlyLaw {
     model: PlantModel,
     c_tilde: [f64; 4],
@@ -134,7 +137,7 @@ pub struct DorsalOnlyLaw {
 }
 
 /// The nominal model's SI coefficients, gathered once for the closed-form Lie terms.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct ClosedForm {
     /// Forward speed U.
     speed: f64,
@@ -155,6 +158,9 @@ struct ClosedForm {
     mi: [[f64; 2]; 2],
     /// ½ ρ C_D.
     k: f64,
+    /// 2 m z_G and 2 k, formed once (the generic closed form cannot write f64 products).
+    two_mzg: f64,
+    two_k: f64,
     /// `phi = c0 f0 + alpha H + beta P + c3 q`: alpha = C~ (0, Mi00, Mi10, 0), beta = C~ (0, Mi01, Mi11, 0).
     alpha: f64,
     beta: f64,
@@ -175,6 +181,8 @@ impl ClosedForm {
             m_q: model.m_q_net,
             mi,
             k: model.half_rho_cd,
+            two_mzg: 2.0 * (model.mass * model.z_gb),
+            two_k: 2.0 * model.half_rho_cd,
             alpha: c[1] * mi[0][0] + c[2] * mi[1][0],
             beta: c[1] * mi[0][1] + c[2] * mi[1][1],
         }
@@ -243,8 +251,12 @@ impl DorsalOnlyLaw {
     }
 
     /// [`Self::lie_terms_trig`] with the signed breadth moments at `(w, q)` given.
+    /// Generic over the lanes: `f64` for one run, `F64x4` for four, with the same bits per lane.
     #[inline]
-    fn lie_terms_moments(&self, x: [f64; 4], (sn, cs): (f64, f64), [s0, s1, s2, s3]: [f64; 4]) -> LieTerms {
+    fn lie_terms_moments<T: Lanes>(&self, x: [T; 4], (sn, cs): (T, T), [s0, s1, s2, s3]: [T; 4]) -> LieTerms<T>
+    where
+        f64: Add<T, Output = T> + Sub<T, Output = T> + Mul<T, Output = T>,
+    {
         let k = &self.cf;
         let [c0, c1, c2, c3] = self.c_tilde;
         let [_, b1, b2, b3] = self.b;
@@ -267,19 +279,19 @@ impl DorsalOnlyLaw {
         let f3 = q;
         // First derivatives of H, P and f0 (nothing depends on z; H not on θ).
         let h_w = k.z_w - k.k * f_w;
-        let h_q = k.z_q + 2.0 * k.mzg * q - k.k * f_q;
+        let h_q = k.z_q + k.two_mzg * q - k.k * f_q;
         let p_w = k.m_w - k.mzg * q + k.k * g_w;
         let p_q = k.m_q - k.mzg * w + k.k * g_q;
         let p_th = k.weight * (k.x_gb * sn - k.z_gb * cs);
         let f0_w = cs;
         let f0_th = -k.speed * cs - w * sn;
         // Second derivatives.
-        let h_ww = -2.0 * k.k * s0;
-        let h_wq = 2.0 * k.k * s1;
-        let h_qq = 2.0 * k.mzg - 2.0 * k.k * s2;
-        let p_ww = 2.0 * k.k * s1;
-        let p_wq = -k.mzg - 2.0 * k.k * s2;
-        let p_qq = 2.0 * k.k * s3;
+        let h_ww = -k.two_k * s0;
+        let h_wq = k.two_k * s1;
+        let h_qq = k.two_mzg - k.two_k * s2;
+        let p_ww = k.two_k * s1;
+        let p_wq = -k.mzg - k.two_k * s2;
+        let p_qq = k.two_k * s3;
         let p_thth = k.weight * restoring;
         let f0_wth = -sn;
         let f0_thth = k.speed * sn - w * cs;
@@ -294,13 +306,13 @@ impl DorsalOnlyLaw {
         let hwth = c0 * f0_wth;
         let hthth = c0 * f0_thth + be * p_thth;
         // grad(phi) . J_f v, for v = f and v = b.
-        let grad_jf = |v1: f64, v2: f64, v3: f64| {
+        let grad_jf = |v1: T, v2: T, v3: T| {
             let hv = h_w * v1 + h_q * v2;
             let pv = p_w * v1 + p_q * v2 + p_th * v3;
             g1 * (mi[0][0] * hv + mi[0][1] * pv) + g2 * (mi[1][0] * hv + mi[1][1] * pv) + g3 * v2
         };
         // f' Hess(phi) v.
-        let hess_f = |v1: f64, v2: f64, v3: f64| {
+        let hess_f = |v1: T, v2: T, v3: T| {
             hww * f1 * v1 + hwq * (f1 * v2 + f2 * v1) + hqq * f2 * v2 + hwth * (f1 * v3 + f3 * v1) + hthth * f3 * v3
         };
         LieTerms {
@@ -310,7 +322,8 @@ impl DorsalOnlyLaw {
                 g1 * f1 + g2 * f2 + g3 * f3,
             ],
             a_star: hess_f(f1, f2, f3) + grad_jf(f1, f2, f3),
-            b_star: hess_f(b1, b2, b3) + grad_jf(b1, b2, b3),
+            b_star: hess_f(T::splat(b1), T::splat(b2), T::splat(b3))
+                + grad_jf(T::splat(b1), T::splat(b2), T::splat(b3)),
             psi_u: g1 * b1 + g2 * b2 + g3 * b3,
         }
     }
@@ -362,9 +375,28 @@ impl DorsalOnlyLaw {
         integral: f64,
         reference: &[f64; 4],
     ) -> Result<DorsalOutput, LawError> {
-        let lie = self.lie_terms_moments(*x, sin_cos_theta, moments);
-        if !(lie.b_star.abs() > self.b_star_threshold) {
-            return Err(LawError::BStarTooSmall { b_star: lie.b_star, threshold: self.b_star_threshold });
+        self.camber_lanes(*x, sin_cos_theta, moments, integral, *reference)
+    }
+
+    /// Eq. (56) for several runs at once (`T` = `F64x4`, four lanes; `f64` is one): lane `i`
+    /// gets the bits of [`Self::camber_trig`] at lane `i`'s state, `(sin theta, cos theta)`,
+    /// integral and reference, with `moments` the signed breadth moments of the law's profile
+    /// at its `(w, q)`. Fails where any lane's b* is too small.
+    #[inline]
+    pub fn camber_lanes<T: Lanes>(
+        &self,
+        x: [T; 4],
+        sin_cos_theta: (T, T),
+        moments: [T; 4],
+        integral: T,
+        reference: [T; 4],
+    ) -> Result<DorsalOutput<T>, LawError>
+    where
+        f64: Add<T, Output = T> + Sub<T, Output = T> + Mul<T, Output = T>,
+    {
+        let lie = self.lie_terms_moments(x, sin_cos_theta, moments);
+        if let Some(b_star) = (0..T::COUNT).map(|i| lie.b_star.lane(i)).find(|b| !(b.abs() > self.b_star_threshold)) {
+            return Err(LawError::BStarTooSmall { b_star, threshold: self.b_star_threshold });
         }
         let [l0, l1, l2] = self.gains.lambda;
         let e = [lie.xi[0] - reference[0], lie.xi[1] - reference[1], lie.xi[2] - reference[2]];
@@ -374,8 +406,13 @@ impl DorsalOnlyLaw {
             - l1 * e[1]
             - l0 * e[0]
             - self.gains.k1 * s
-            - self.gains.k2 * self.gains.switching.apply(s);
+            - self.gains.k2 * s.map(|s| self.gains.switching.apply(s));
         Ok(DorsalOutput { delta: v / lie.b_star, s, lie })
+    }
+
+    /// The signed breadth moments of the law's profile at `(w, q)` ([`BreadthProfile::moments`]).
+    pub fn moments(&self, w: f64, q: f64) -> [f64; 4] {
+        self.model.profile().moments(w, q)
     }
 }
 

@@ -2,6 +2,7 @@
 //! `libm` without it; sine and cosine, the hot ones, through `libm` in both (see [`sin_cos`]).
 
 pub mod dual;
+pub mod lanes;
 
 macro_rules! unary {
     ($($name:ident),*) => {$(

@@ -16,6 +16,7 @@
 
 use super::profile::BreadthProfile;
 use crate::math::dual::Scalar;
+use crate::math::lanes::Arith;
 
 /// External forcing of the body, all in SI.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -70,7 +71,7 @@ impl PlantModel {
     }
 
     /// Maps a heave force and a pitch moment to (w', q') through the inverse mass matrix.
-    pub fn accelerations<T: Scalar>(&self, heave: T, pitch: T) -> (T, T) {
+    pub fn accelerations<T: Arith>(&self, heave: T, pitch: T) -> (T, T) {
         let mi = &self.mass_inv;
         (heave * mi[0][0] + pitch * mi[0][1], heave * mi[1][0] + pitch * mi[1][1])
     }
@@ -108,21 +109,22 @@ impl PlantModel {
     /// [`Self::rhs_moments`] with the signed breadth moments at `(cf_w, cf_q)` given (a law
     /// on the same profile evaluated them at the same velocities).
     #[inline]
-    pub fn rhs_given_moments(
+    pub fn rhs_given_moments<T: Arith>(
         &self,
-        x: [f64; 4],
-        forcing: Forcing<f64>,
-        (cf_w, cf_q): (f64, f64),
-        [s0, s1, s2, s3]: [f64; 4],
-        sin_cos_theta: (f64, f64),
-    ) -> [f64; 4] {
-        let (w2, wq, q2) = (cf_w * cf_w, 2.0 * cf_w * cf_q, cf_q * cf_q);
+        x: [T; 4],
+        forcing: Forcing<T>,
+        (cf_w, cf_q): (T, T),
+        [s0, s1, s2, s3]: [T; 4],
+        sin_cos_theta: (T, T),
+    ) -> [T; 4] {
+        // cf_w * 2.0 is 2.0 * cf_w to the bit: one rounded product either way.
+        let (w2, wq, q2) = (cf_w * cf_w, cf_w * 2.0 * cf_q, cf_q * cf_q);
         let crossflow = (w2 * s0 - wq * s1 + q2 * s2, w2 * s1 - wq * s2 + q2 * s3);
         self.assemble(x, forcing, crossflow, sin_cos_theta)
     }
 
     /// Eq. (5) from the crossflow integrals `(∫ b u|u|, ∫ x b u|u|)` and `(sin theta, cos theta)`.
-    fn assemble<T: Scalar>(
+    fn assemble<T: Arith>(
         &self,
         x: [T; 4],
         forcing: Forcing<T>,
@@ -155,10 +157,10 @@ impl PlantModel {
     }
 
     /// Forcing from camber δ (m) and disturbance/foil terms.
-    pub fn camber_forcing(&self, delta: f64, extra: Forcing<f64>) -> Forcing<f64> {
+    pub fn camber_forcing<T: Arith>(&self, delta: T, extra: Forcing<T>) -> Forcing<T> {
         Forcing {
-            heave: self.z_delta * delta + extra.heave,
-            pitch: self.m_delta * delta + extra.pitch,
+            heave: delta * self.z_delta + extra.heave,
+            pitch: delta * self.m_delta + extra.pitch,
             zdot_fluid: extra.zdot_fluid,
         }
     }

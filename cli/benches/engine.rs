@@ -91,5 +91,26 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, hot_path, whole_runs, wave_runs, sweep);
+/// The first 64 runs of `sweeps/paper_uncertainty.toml` (32 calm, 32 in the wave), one thread:
+/// each run alone (`run_summary`), and `sim::lanes` one at a time, four lanes with per-lane
+/// control and four in lockstep.
+fn sweep_lanes(c: &mut Criterion) {
+    use diveplane::sim::lanes::{run, Control};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../sweeps/paper_uncertainty.toml");
+    let scenarios = diveplane_sweep::scenarios(Path::new(path), 0..64).expect("scenarios");
+    let refs: Vec<_> = scenarios.iter().collect();
+    let mut g = c.benchmark_group("sweep_lanes");
+    g.sample_size(10);
+    g.bench_function("run_summary_64", |b| {
+        b.iter(|| scenarios.iter().map(|s| s.run_summary().expect("runs").rhs_evals).sum::<u64>())
+    });
+    for (name, control) in
+        [("scalar_64", Control::Scalar), ("per_lane_64", Control::PerLane), ("lockstep_64", Control::Lockstep)]
+    {
+        g.bench_function(name, |b| b.iter(|| run(&refs, control).expect("lanes").vector_evals));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, hot_path, whole_runs, wave_runs, sweep, sweep_lanes);
 criterion_main!(benches);

@@ -13,7 +13,8 @@ pub mod store;
 use std::sync::Arc;
 
 use diveplane::config::resolve_beside;
-use diveplane::scenario::Scenario;
+use diveplane::scenario::{Scenario, Summary};
+use diveplane::sim::{lanes, SimError};
 use diveplane::vehicle::VehicleParams;
 use plan::Plan;
 use rayon::prelude::*;
@@ -180,28 +181,67 @@ struct Runner<'a> {
     metrics: Vec<&'a str>,
 }
 
+/// Runs a worker takes at a time: four lanes of `sim::lanes`, refilled as runs end.
+const GROUP: usize = 16;
+
+/// A run whose scenario was built, or the row of one that could not be.
+enum Built {
+    Ready { id: u64, params: Vec<f64>, scenario: Box<Scenario> },
+    Failed(Row),
+}
+
 impl Runner<'_> {
-    fn run(&self, id: u64) -> Row {
+    /// The scenario of run `id`, with the parameters its row records.
+    fn build(&self, id: u64) -> Built {
         let draws = self.plan.values(id);
         // The row holds what the run used (a factor, a seed), not the raw draw.
         let params = self.plan.recorded(&draws, self.nominal);
-        let fail = |status, message: String| Row {
-            id,
-            params: params.clone(),
-            metrics: vec![None; self.metrics.len()],
-            status,
-            message,
-        };
         let file = match self.plan.scenario_file(&draws, self.nominal) {
             Ok(f) => f,
-            Err(m) => return fail(Status::Error, m),
+            Err(m) => return Built::Failed(self.failed(id, params, Status::Error, m)),
         };
-        let scenario = match Scenario::from_parts(&self.plan.base_path, file, self.nominal.clone()) {
-            Ok(s) => s,
-            Err(e) => return fail(Status::Error, e.to_string()),
-        };
-        // Metrics only: the samples stream into them and none is kept.
-        match scenario.run_summary() {
+        match Scenario::from_parts(&self.plan.base_path, file, self.nominal.clone()) {
+            Ok(s) => Built::Ready { id, params, scenario: Box::new(s) },
+            Err(e) => Built::Failed(self.failed(id, params, Status::Error, e.to_string())),
+        }
+    }
+
+    fn failed(&self, id: u64, params: Vec<f64>, status: Status, message: String) -> Row {
+        Row { id, params, metrics: vec![None; self.metrics.len()], status, message }
+    }
+
+    /// The rows of runs `ids`, in order. Metrics only: the samples stream into them and none
+    /// is kept. Loops that `sim::lanes` covers run four at a time in its lanes, which give
+    /// each run the bits of `Scenario::run_summary` (a test); the others, and any run that
+    /// fails there, run alone, so that a failure's row carries the scalar run's error.
+    fn run_group(&self, ids: &[u64]) -> Vec<Row> {
+        let built: Vec<Built> = ids.iter().map(|&id| self.build(id)).collect();
+        let ready: Vec<&Scenario> = built
+            .iter()
+            .filter_map(|b| match b {
+                Built::Ready { scenario, .. } => Some(&**scenario),
+                Built::Failed(_) => None,
+            })
+            .collect();
+        let mut lanes = lanes::run(&ready, lanes::Control::PerLane).map(|r| r.summaries.into_iter()).ok();
+        drop(ready);
+        built
+            .into_iter()
+            .map(|b| match b {
+                Built::Failed(row) => row,
+                Built::Ready { id, params, scenario } => {
+                    let summary = match lanes.as_mut().and_then(Iterator::next) {
+                        Some(Ok(summary)) => Ok(summary),
+                        _ => scenario.run_summary(),
+                    };
+                    self.row(id, params, summary)
+                }
+            })
+            .collect()
+    }
+
+    fn row(&self, id: u64, params: Vec<f64>, summary: Result<Summary, Box<SimError>>) -> Row {
+        match summary {
             Ok(summary) => {
                 Row { id, metrics: summary.values(&self.metrics), params, status: Status::Ok, message: String::new() }
             }
@@ -213,7 +253,7 @@ impl Runner<'_> {
                 } else {
                     Status::Error
                 };
-                fail(status, error.to_string())
+                self.failed(id, params, status, error.to_string())
             }
         }
     }
@@ -275,6 +315,19 @@ fn load_checked(sweep_path: &Path) -> Result<(Plan, VehicleParams), SweepError> 
     // Build the base once so that a broken base scenario fails before any run.
     Scenario::from_parts(&plan.base_path, plan.base.clone(), nominal.clone())?;
     Ok((plan, nominal))
+}
+
+/// The scenarios of runs `ids` of the sweep file, as its runs build them (for running them
+/// another way, e.g. in [`diveplane::sim::lanes`]).
+pub fn scenarios(sweep_path: &Path, ids: std::ops::Range<u64>) -> Result<Vec<Scenario>, SweepError> {
+    let (plan, nominal) = load_checked(sweep_path)?;
+    ids.map(|id| {
+        let file = plan
+            .scenario_file(&plan.values(id), &nominal)
+            .map_err(|m| SweepError::Io { path: sweep_path.to_path_buf(), message: format!("run {id}: {m}") })?;
+        Ok(Scenario::from_parts(&plan.base_path, file, nominal.clone())?)
+    })
+    .collect()
 }
 
 /// Runs (or resumes) a sweep into `opts.out`; returns the summary.
@@ -376,14 +429,16 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
         }
         let rows: Vec<Row> = pool.install(|| {
             batch
-                .par_iter()
-                .map(|&id| {
-                    let row = runner.run(id);
-                    if row.status != Status::Ok {
-                        failed.fetch_add(1, Ordering::Relaxed);
+                .par_chunks(GROUP)
+                .flat_map_iter(|ids| {
+                    let rows = runner.run_group(ids);
+                    for row in &rows {
+                        if row.status != Status::Ok {
+                            failed.fetch_add(1, Ordering::Relaxed);
+                        }
+                        report(finished.fetch_add(1, Ordering::Relaxed) + 1);
                     }
-                    report(finished.fetch_add(1, Ordering::Relaxed) + 1);
-                    row
+                    rows
                 })
                 .collect()
         });

@@ -5,6 +5,7 @@
 pub mod closed_loop;
 pub mod driver;
 pub mod integrator;
+pub mod lanes;
 pub mod sampled;
 
 pub use closed_loop::{ClosedLoop, CycleLog, LoopRun, LoopState, PitchSetpoint, Sample, MAX_STATES};

@@ -1,0 +1,49 @@
+//! The lanes of `diveplane::sim::lanes` against the scalar runs of the same sweep: per-lane
+//! control gives every run the bits of `Scenario::run_summary`, and lockstep stays within the
+//! sweep's tolerance of it.
+
+use diveplane::sim::lanes::{run, Control};
+use std::path::Path;
+
+fn sweep() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps/paper_uncertainty.toml")
+}
+
+#[test]
+fn per_lane_control_gives_every_run_the_bits_of_a_scalar_run() {
+    // Runs 2m are calm, 2m + 1 in the Section C wave; nine runs leave one lane to refill.
+    let scenarios = diveplane_sweep::scenarios(&sweep(), 0..9).unwrap();
+    let refs: Vec<_> = scenarios.iter().collect();
+    let reference: Vec<_> = scenarios.iter().map(|s| s.run_summary().unwrap()).collect();
+    for control in [Control::Scalar, Control::PerLane] {
+        let lanes = run(&refs, control).unwrap();
+        for (k, (got, want)) in lanes.summaries.iter().zip(&reference).enumerate() {
+            let got = got.as_ref().unwrap_or_else(|t| panic!("{control:?}: run {k} failed at {t} s"));
+            assert_eq!(
+                serde_json::to_string(got).unwrap(),
+                serde_json::to_string(want).unwrap(),
+                "{control:?}: run {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn lockstep_stays_within_the_tolerance_and_takes_the_most_steps() {
+    let scenarios = diveplane_sweep::scenarios(&sweep(), 0..8).unwrap();
+    let refs: Vec<_> = scenarios.iter().collect();
+    let per_lane = run(&refs, Control::PerLane).unwrap();
+    let lockstep = run(&refs, Control::Lockstep).unwrap();
+    for (k, (a, b)) in per_lane.summaries.iter().zip(&lockstep.summaries).enumerate() {
+        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+        // rtol 1e-6 on a depth of about 1 m; the camber is the law's high-gain output.
+        assert!((a.max_depth_error_m - b.max_depth_error_m).abs() < 1e-5, "run {k}");
+        assert!((a.final_depth_m - b.final_depth_m).abs() < 1e-5, "run {k}");
+        assert!((a.max_camber_m - b.max_camber_m).abs() < 1e-3 * a.max_camber_m, "run {k}");
+        // One step size for four runs is never larger than each run's own.
+        assert!(b.steps_accepted >= a.steps_accepted, "run {k}: {} {}", b.steps_accepted, a.steps_accepted);
+    }
+    // Four lanes per vector evaluation.
+    let evals: u64 = per_lane.summaries.iter().map(|s| s.as_ref().unwrap().rhs_evals).sum();
+    assert!(per_lane.vector_evals * 4 >= evals - 2 * 8 && per_lane.vector_evals < evals);
+}

@@ -1,0 +1,674 @@
+//! Several runs of the Eq. (56) loop integrated at once, one per [`F64x4`] lane: the plant of
+//! Eq. (1/5) with its crossflow and hydrostatics, the Section C wave of Eq. (2) (or calm
+//! water), the Eq. (56) law with its integral state, and the fourth-order command model. The
+//! law's closed form (one nominal model for every run) and the stepper's stage sums are
+//! evaluated for four states in one pass; sine and cosine, the breadth moments, the wave, the
+//! command model and each run's own plant rows stay scalar, per lane.
+//!
+//! Two ways to step four lanes with Dormand-Prince 5(4) (the stepper of
+//! [`super::DormandPrince`], to the bit):
+//! - [`Control::PerLane`]: each lane keeps its own time, step size and accept/reject decision,
+//!   as if it ran alone, and a lane whose run ends takes the next one. Every run gets the bits of
+//!   [`crate::scenario::Scenario::run_summary`].
+//! - [`Control::Lockstep`]: four runs share the time and the step size, taken from the largest
+//!   error of the four, and a step stands only if every lane accepts it.
+//!
+//! This is the measurement for sweeps of one Eq. (56) controller against many plants
+//! (`sweeps/paper_uncertainty.toml`); loops with foils, actuator limits or lag, a governor, a
+//! vehicle computer or a relative-velocity sea are refused ([`LanesError::Unsupported`]).
+
+use super::driver::{Sampling, STEP_BUDGET};
+use super::integrator::dopri5::{
+    A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, B1, B3, B4, B5, B6, C2, C3, C4, C5, D1,
+    D3, D4, D5, D6, D7, E1, E3, E4, E5, E6, E7,
+};
+use super::integrator::{StepStats, Tolerances};
+use super::Sample;
+use crate::control::{DorsalOnlyController, DorsalOutput, LawError, MAX_DIAGNOSTICS};
+use crate::disturbance::{Disturbance, Disturbances};
+use crate::scenario::{Integrator, Scenario};
+use crate::scenario::{SampleMetrics, Summary};
+use crate::vehicle::{CamberActuator, Forcing, PlantModel};
+use diveplane_core::laws::command::ReferenceCommand;
+use diveplane_core::laws::dorsal_only::DorsalOnlyLaw;
+use diveplane_core::math::lanes::{F64x4, Lanes, LANES};
+
+/// Live loop states: `(z, w, q, theta, int_xi1, y_r, y_r', y_r'', y_r''')`.
+const N: usize = 9;
+
+/// How the lanes share (or do not share) the step size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// One run at a time, `f64` arithmetic (the reference of the other two).
+    Scalar,
+    /// Each lane its own step-size control (the bits of a run alone).
+    PerLane,
+    /// One step size for four runs.
+    Lockstep,
+}
+
+/// Why a set of scenarios cannot run in lanes.
+#[derive(Debug, thiserror::Error)]
+pub enum LanesError {
+    /// The scenario's loop is not one this path covers.
+    #[error("{path}: not a loop the lanes cover: {reason}")]
+    Unsupported {
+        /// The scenario file.
+        path: String,
+        /// What it has that the lanes do not.
+        reason: &'static str,
+    },
+}
+
+/// One run: its plant, sea and initial state; the law, the command and the tolerances are
+/// the set's.
+struct Case<'a> {
+    plant: &'a PlantModel,
+    disturbance: &'a Disturbances,
+    camber: &'a CamberActuator,
+    x0: [f64; N],
+    shares_moments: bool,
+}
+
+/// What the runs of a set share.
+struct Shared<'a> {
+    law: &'a DorsalOnlyLaw,
+    command: ReferenceCommand,
+    target: f64,
+    tol: Tolerances,
+    sampling: Sampling,
+}
+
+/// The outcome of each run, in order, and the vector evaluations of the right-hand side.
+#[derive(Debug)]
+pub struct LaneRuns {
+    /// Each run's summary (as `Scenario::run_summary` gives it), or the time at which it failed.
+    pub summaries: Vec<Result<Summary, f64>>,
+    /// Right-hand sides evaluated, counting four lanes as one (`Control::Scalar`: one run).
+    pub vector_evals: u64,
+}
+
+fn unsupported(s: &Scenario, reason: &'static str) -> LanesError {
+    LanesError::Unsupported { path: s.path.display().to_string(), reason }
+}
+
+fn case(s: &Scenario) -> Result<(Case<'_>, Shared<'_>), LanesError> {
+    let l = &s.closed_loop;
+    let law = l
+        .depth_law()
+        .downcast_ref::<DorsalOnlyController>()
+        .ok_or_else(|| unsupported(s, "the depth law is not Eq. (56)"))?;
+    let tol = match s.integrator {
+        Integrator::Dopri5(tol) if !tol.locate_kinks => tol,
+        _ => return Err(unsupported(s, "the integrator is not Dormand-Prince 5(4) (without locate_kinks)")),
+    };
+    let checks = [
+        (l.foils().is_some(), "foils"),
+        (l.camber_actuator().is_limited() || l.camber_actuator().has_state(), "a limited or lagged camber actuator"),
+        (l.governor().is_some(), "a reference governor"),
+        (l.is_sampled(), "a vehicle computer"),
+        (l.disturbance().flow(0.0, 0.0).is_some(), "a sea in the relative-velocity formulation"),
+        (l.state_len() != N, "a loop state other than the plant, one integral and the command model"),
+    ];
+    if let Some((_, reason)) = checks.iter().find(|c| c.0) {
+        return Err(unsupported(s, reason));
+    }
+    let command = l.command().runtime();
+    if !matches!(command, ReferenceCommand::FourthOrder { .. }) {
+        return Err(unsupported(s, "the command model is not the fourth-order one"));
+    }
+    let x0 = l.initial_state(s.initial);
+    let case = Case {
+        plant: l.plant().plant(),
+        disturbance: l.disturbance(),
+        camber: l.camber_actuator(),
+        x0: core::array::from_fn(|i| x0[i]),
+        shares_moments: l.shares_breadth_moments(),
+    };
+    let shared = Shared { law: law.law(), command, target: l.command().target_depth(), tol, sampling: s.sampling };
+    Ok((case, shared))
+}
+
+/// Runs `scenarios` (all with the same Eq. (56) law, command, tolerances and sampling) with
+/// `control`, and returns their summaries in order.
+pub fn run(scenarios: &[&Scenario], control: Control) -> Result<LaneRuns, LanesError> {
+    let mut cases = Vec::with_capacity(scenarios.len());
+    let mut shared: Option<Shared> = None;
+    for s in scenarios {
+        let (c, sh) = case(s)?;
+        if let Some(first) = &shared {
+            let same = first.law == sh.law
+                && first.command == sh.command
+                && first.tol == sh.tol
+                && first.sampling == sh.sampling
+                && first.target == sh.target;
+            if !same {
+                return Err(unsupported(s, "a law, command, tolerance or sampling unlike the first scenario's"));
+            }
+        } else {
+            shared = Some(sh);
+        }
+        cases.push(c);
+    }
+    let Some(shared) = shared else { return Ok(LaneRuns { summaries: Vec::new(), vector_evals: 0 }) };
+    let mut runner = Runner { shared: &shared, cases: &cases, vector_evals: 0 };
+    let summaries = match control {
+        Control::Scalar => (0..cases.len()).map(|i| runner.per_lane::<f64>(&[i])).flat_map(|v| v.into_iter()).collect(),
+        Control::PerLane => runner.per_lane::<F64x4>(&(0..cases.len()).collect::<Vec<_>>()),
+        Control::Lockstep => {
+            (0..cases.len()).collect::<Vec<_>>().chunks(LANES).flat_map(|c| runner.lockstep(c)).collect()
+        }
+    };
+    Ok(LaneRuns { summaries, vector_evals: runner.vector_evals })
+}
+
+/// The loop's state of every lane, component by component.
+type States<T> = [T; N];
+
+/// The lane types the law's closed form is instantiated for.
+pub trait LaneLaw: Lanes {
+    /// [`DorsalOnlyLaw::camber_lanes`] in these lanes.
+    fn camber(
+        law: &DorsalOnlyLaw,
+        x: [Self; 4],
+        trig: (Self, Self),
+        moments: [Self; 4],
+        integral: Self,
+        reference: [Self; 4],
+    ) -> Result<DorsalOutput<Self>, LawError>;
+}
+
+macro_rules! lane_law {
+    ($($t:ty),*) => {$(
+        impl LaneLaw for $t {
+            #[inline(always)]
+            fn camber(
+                law: &DorsalOnlyLaw,
+                x: [Self; 4],
+                trig: (Self, Self),
+                moments: [Self; 4],
+                integral: Self,
+                reference: [Self; 4],
+            ) -> Result<DorsalOutput<Self>, LawError> {
+                law.camber_lanes(x, trig, moments, integral, reference)
+            }
+        }
+    )*};
+}
+lane_law!(f64, F64x4);
+
+// The tableau of `integrator::dopri5` (Hairer's DOPRI5), by stage.
+const A3: [f64; 2] = [A31, A32];
+const A4: [f64; 3] = [A41, A42, A43];
+const A5: [f64; 4] = [A51, A52, A53, A54];
+const A6: [f64; 5] = [A61, A62, A63, A64, A65];
+const B: [f64; 5] = [B1, B3, B4, B5, B6];
+const E: [f64; 6] = [E1, E3, E4, E5, E6, E7];
+const D: [f64; 6] = [D1, D3, D4, D5, D6, D7];
+
+/// `base + (k[0] a[0] + k[1] a[1] + ...) h`, summed left to right as the scalar stepper does.
+#[inline(always)]
+fn combine<T: Lanes, const M: usize>(base: Option<&States<T>>, k: [&States<T>; M], a: [f64; M], h: T) -> States<T> {
+    core::array::from_fn(|i| {
+        let mut s = k[0][i] * a[0];
+        for j in 1..M {
+            s = s + k[j][i] * a[j];
+        }
+        match base {
+            Some(x) => x[i] + s * h,
+            None => s * h,
+        }
+    })
+}
+
+/// The scaled RMS error of lane `i`, as the scalar stepper's.
+fn error_norm<T: Lanes>(tol: &Tolerances, i: usize, x: &States<T>, x1: &States<T>, err: &States<T>) -> f64 {
+    let mut acc = 0.0;
+    for c in 0..N {
+        let sc = tol.atol + tol.rtol * x[c].lane(i).abs().max(x1[c].lane(i).abs());
+        acc += (err[c].lane(i) / sc).powi(2);
+    }
+    (acc / N as f64).sqrt()
+}
+
+fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
+    let end = t + h;
+    if end >= t_max - 1e-6 * h.max(f64::EPSILON) {
+        t_max
+    } else {
+        end
+    }
+}
+
+/// One attempted step in every lane.
+struct Attempt<T> {
+    x1: States<T>,
+    k7: States<T>,
+    /// The dense-output coefficients r2..r5 of Hairer's DOPRI5.
+    dense: [States<T>; 4],
+    err: States<T>,
+}
+
+/// One lane's run under per-lane control.
+struct Lane {
+    run: Option<usize>,
+    t: f64,
+    h: f64,
+    x: [f64; N],
+    f: [f64; N],
+    rejected_here: bool,
+    next_sample: usize,
+    stats: StepStats,
+    metrics: SampleMetrics,
+}
+
+struct Runner<'a> {
+    shared: &'a Shared<'a>,
+    cases: &'a [Case<'a>],
+    vector_evals: u64,
+}
+
+/// The law, the wave and the command model in every lane, and the loop's rates.
+struct Eval<T> {
+    dx: States<T>,
+    delta: T,
+    s: T,
+    b_star: T,
+    z_a: T,
+    reference: [T; 4],
+    forcing: [Forcing<f64>; LANES],
+}
+
+impl Runner<'_> {
+    /// The loop's right-hand side in every lane: lane `i` at time `t[i]` on run `run[i]`
+    /// (`None`: an idle lane, evaluated on its state and ignored). `Err(i)`: lane `i`'s law
+    /// failed (b* too small). Without `rows`, the plant's rows are left at zero (a sample).
+    #[inline]
+    fn rhs<T: LaneLaw>(
+        &mut self,
+        t: [f64; LANES],
+        x: &States<T>,
+        run: &[Option<usize>; LANES],
+        rows: bool,
+    ) -> Result<Eval<T>, usize> {
+        self.vector_evals += u64::from(rows);
+        let sh = self.shared;
+        let lanes = T::COUNT;
+        let law_profile = sh.law.model().profile();
+        let case_of = |i: usize| &self.cases[run[i].unwrap_or(0)];
+        // Scalar per lane: sin and cos, the breadth moments, the wave and the command model.
+        let mut trig = [(0.0, 0.0); LANES];
+        let mut moments = [[0.0; 4]; LANES];
+        let mut forcing = [Forcing::default(); LANES];
+        let mut reference = [[0.0; 4]; LANES];
+        let mut command_rate = [0.0; LANES];
+        for i in 0..lanes {
+            let lane = |k: usize| x[k].lane(i);
+            trig[i] = diveplane_core::math::sin_cos(lane(3));
+            moments[i] = law_profile.moments(lane(1), lane(2));
+            forcing[i] = case_of(i).disturbance.at(t[i], lane(0));
+            let mut rates = [0.0; 4];
+            reference[i] = sh.command.model_reference(&[lane(5), lane(6), lane(7), lane(8)], sh.target, &mut rates);
+            command_rate[i] = rates[3];
+        }
+        let p = [x[0], x[1], x[2], x[3]];
+        let tr = (T::from_fn(|i| trig[i].0), T::from_fn(|i| trig[i].1));
+        let m = core::array::from_fn(|k| T::from_fn(|i| moments[i][k]));
+        let r = core::array::from_fn(|k| T::from_fn(|i| reference[i][k]));
+        let law = T::camber(sh.law, p, tr, m, x[4], r).map_err(|_| {
+            (0..lanes)
+                .find(|&i| {
+                    let pi = p.map(|v| v.lane(i));
+                    sh.law.camber_lanes(pi, trig[i], moments[i], x[4].lane(i), reference[i]).is_err()
+                })
+                .unwrap_or(0)
+        })?;
+        let mut dx = [T::splat(0.0); N];
+        if rows {
+            // Each lane's own plant; an unlimited actuator applies the command.
+            let mut plant = [[0.0; 4]; LANES];
+            for (i, row) in plant.iter_mut().enumerate().take(lanes) {
+                let case = case_of(i);
+                let pi = p.map(|v| v.lane(i));
+                let f = forcing[i];
+                let extra = Forcing { heave: f.heave + 0.0, pitch: f.pitch + 0.0, zdot_fluid: f.zdot_fluid };
+                let pf = case.plant.camber_forcing(case.camber.clip(law.delta.lane(i)), extra);
+                let pm = if case.shares_moments { moments[i] } else { case.plant.profile().moments(pi[1], pi[2]) };
+                *row = case.plant.rhs_given_moments(pi, pf, (pi[1], pi[2]), pm, trig[i]);
+            }
+            for (k, d) in dx.iter_mut().enumerate().take(4) {
+                *d = T::from_fn(|i| plant[i][k]);
+            }
+            dx[4] = law.lie.xi[0] - r[0];
+            dx[5] = x[6];
+            dx[6] = x[7];
+            dx[7] = x[8];
+            dx[8] = T::from_fn(|i| command_rate[i]);
+        }
+        Ok(Eval { dx, delta: law.delta, s: law.s, b_star: law.lie.b_star, z_a: law.lie.xi[0], reference: r, forcing })
+    }
+
+    /// One Dormand-Prince attempt in every lane from `(t, x, k1)` with step `hh` (per lane).
+    #[allow(clippy::type_complexity)]
+    fn attempt<T: LaneLaw>(
+        &mut self,
+        t: [f64; LANES],
+        (hh, t1): ([f64; LANES], [f64; LANES]),
+        x: &States<T>,
+        k1: &States<T>,
+        run: &[Option<usize>; LANES],
+    ) -> Result<Attempt<T>, usize> {
+        let h = T::from_fn(|i| hh[i]);
+        let at = |c: f64| core::array::from_fn(|i| t[i] + c * hh[i]);
+        let a21 = h * A21;
+        let y2: States<T> = core::array::from_fn(|i| x[i] + k1[i] * a21 * 1.0);
+        let k2 = self.rhs(at(C2), &y2, run, true)?.dx;
+        let k3 = self.rhs(at(C3), &combine(Some(x), [k1, &k2], A3, h), run, true)?.dx;
+        let k4 = self.rhs(at(C4), &combine(Some(x), [k1, &k2, &k3], A4, h), run, true)?.dx;
+        let k5 = self.rhs(at(C5), &combine(Some(x), [k1, &k2, &k3, &k4], A5, h), run, true)?.dx;
+        let k6 = self.rhs(t1, &combine(Some(x), [k1, &k2, &k3, &k4, &k5], A6, h), run, true)?.dx;
+        let x1 = combine(Some(x), [k1, &k3, &k4, &k5, &k6], B, h);
+        let k7 = self.rhs(t1, &x1, run, true)?.dx;
+        let ks = [k1, &k3, &k4, &k5, &k6, &k7];
+        let err = combine(None, ks, E, h);
+        let r5 = combine(None, ks, D, h);
+        let r2: States<T> = core::array::from_fn(|i| x1[i] - x[i]);
+        let r3: States<T> = core::array::from_fn(|i| k1[i] * h - r2[i]);
+        let r4: States<T> = core::array::from_fn(|i| r2[i] - k7[i] * h - r3[i]);
+        Ok(Attempt { x1, k7, dense: [r2, r3, r4, r5], err })
+    }
+
+    /// The output sample of lane `i` at `(t, x)` into its run's metrics (the law evaluated
+    /// there, as `ClosedLoop::sample`).
+    fn sample(&mut self, run: usize, t: f64, x: &[f64; N], metrics: &mut SampleMetrics) -> Result<(), ()> {
+        let mut runs = [None; LANES];
+        runs[0] = Some(run);
+        let ev = self.rhs::<f64>([t; LANES], x, &runs, false).map_err(|_| ())?;
+        let case = &self.cases[run];
+        let applied = case.camber.clip(ev.delta);
+        let mut diagnostics = [0.0; MAX_DIAGNOSTICS];
+        diagnostics[..2].copy_from_slice(&[ev.s, ev.b_star]);
+        let f = ev.forcing[0];
+        metrics.push(&Sample {
+            t,
+            z: x[0],
+            w: x[1],
+            q: x[2],
+            theta: x[3],
+            z_a: ev.z_a,
+            y_r: ev.reference[0],
+            y_cmd: ev.reference[0],
+            delta: applied,
+            delta_cmd: ev.delta,
+            camber_at_limit: case.camber.at_limit(applied, ev.delta),
+            diagnostics,
+            f_d: f.heave,
+            m_d: f.pitch,
+            zdot_f: f.zdot_fluid,
+            f_p: 0.0,
+            m_p: 0.0,
+            st: [0.0; 2],
+            tip: [0.0; 2],
+            theta_star: 0.0,
+        });
+        Ok(())
+    }
+
+    /// Whether a state left the loop's range (not finite, past the pitch limit or breached).
+    fn diverged(&self, run: usize, x: &[f64; N]) -> bool {
+        let case = &self.cases[run];
+        !x.iter().all(|v| v.is_finite())
+            || x[3].abs() >= case.plant.theta_max
+            || case.disturbance.breached(x[0]).is_some()
+    }
+
+    /// A fresh lane on `run`: f(0, x0), the sample at 0 and Hairer's starting step, as the
+    /// scalar driver and stepper do.
+    fn start(&mut self, run: usize) -> Result<Lane, f64> {
+        let sh = self.shared;
+        let x = self.cases[run].x0;
+        let mut runs = [None; LANES];
+        runs[0] = Some(run);
+        let mut stats = StepStats::default();
+        let n = sh.sampling.count();
+        let mut metrics = SampleMetrics::new(sh.target, sh.sampling.time(n.saturating_sub(1)));
+        let f = self.rhs::<f64>([0.0; LANES], &x, &runs, true).map_err(|_| 0.0)?.dx;
+        stats.rhs_evals += 1;
+        self.sample(run, 0.0, &x, &mut metrics).map_err(|_| 0.0)?;
+        // Hairer's hinit, as `integrator::initial_step` with expo 1/5.
+        let tol = &sh.tol;
+        let zero = [0.0; N];
+        let d0 = error_norm(tol, 0, &x, &x, &core::array::from_fn(|i| x[i] - zero[i]));
+        let d1 = error_norm(tol, 0, &x, &x, &f);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let y: [f64; N] = core::array::from_fn(|i| x[i] + f[i] * h0);
+        let f1 = self.rhs::<f64>([h0; LANES], &y, &runs, true).map_err(|_| h0)?.dx;
+        stats.rhs_evals += 1;
+        let d2 = error_norm(tol, 0, &x, &x, &core::array::from_fn(|i| f1[i] - f[i])) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h = (100.0 * h0).min(h1).min(tol.h_max);
+        Ok(Lane { run: Some(run), t: 0.0, h, x, f, rejected_here: false, next_sample: 1, stats, metrics })
+    }
+
+    /// The samples of lane `l`'s accepted step from `(t0, x0)` to its current state, and
+    /// whether the run has ended. `Err`: the law failed at a sample.
+    fn after_step(&mut self, l: &mut Lane, (t0, x0): (f64, [f64; N]), dense: &[[f64; N]; 4]) -> Result<bool, f64> {
+        let sh = self.shared;
+        let run = l.run.unwrap_or(0);
+        let n = sh.sampling.count();
+        let h = l.t - t0;
+        while l.next_sample < n && sh.sampling.time(l.next_sample) < l.t {
+            let ts = sh.sampling.time(l.next_sample);
+            let xs = if h == 0.0 {
+                l.x
+            } else {
+                let th = (ts - t0) / h;
+                let th1 = 1.0 - th;
+                let [r2, r3, r4, r5] = dense;
+                core::array::from_fn(|i| x0[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th)
+            };
+            self.sample(run, ts, &xs, &mut l.metrics).map_err(|_| ts)?;
+            l.next_sample += 1;
+        }
+        if l.next_sample < n && sh.sampling.time(l.next_sample) == l.t {
+            let x = l.x;
+            self.sample(run, l.t, &x, &mut l.metrics).map_err(|_| l.t)?;
+            l.next_sample += 1;
+        }
+        Ok(l.t >= sh.sampling.t_end)
+    }
+
+    fn summary(&self, l: &Lane) -> Summary {
+        let mut s = l.metrics.summary(l.stats);
+        s.actuators = l.metrics.actuators(&[], self.cases[l.run.unwrap_or(0)].camber);
+        s
+    }
+
+    /// Runs `runs` under per-lane control, `T::COUNT` at a time (one for `f64`).
+    fn per_lane<T: LaneLaw>(&mut self, runs: &[usize]) -> Vec<Result<Summary, f64>> {
+        let sh = self.shared;
+        let (tol, t_end) = (sh.tol, sh.sampling.t_end);
+        let mut out: Vec<Option<Result<Summary, f64>>> = vec![None; runs.len()];
+        let mut queue = runs.iter().copied().enumerate();
+        let mut lanes: Vec<Option<(usize, Lane)>> = (0..T::COUNT).map(|_| None).collect();
+        // Fills an idle lane with the next run that starts.
+        let mut refill =
+            |me: &mut Self, slot: &mut Option<(usize, Lane)>, out: &mut Vec<Option<Result<Summary, f64>>>| {
+                for (k, run) in queue.by_ref() {
+                    match me.start(run) {
+                        Ok(lane) => {
+                            *slot = Some((k, lane));
+                            return;
+                        }
+                        Err(t) => out[k] = Some(Err(t)),
+                    }
+                }
+                *slot = None;
+            };
+        for slot in lanes.iter_mut() {
+            refill(self, slot, &mut out);
+        }
+        while lanes.iter().any(Option::is_some) {
+            let mut t = [0.0; LANES];
+            let (mut hh, mut t1) = ([0.0; LANES], [0.0; LANES]);
+            let mut run = [None; LANES];
+            let mut stuck = None;
+            for (i, slot) in lanes.iter().enumerate() {
+                let Some((_, l)) = slot else { continue };
+                // The scalar driver's failures (its run gives the error).
+                if l.h < tol.h_min || l.stats.accepted + l.stats.rejected >= STEP_BUDGET {
+                    stuck = Some(i);
+                }
+                t[i] = l.t;
+                t1[i] = step_end(l.t, l.h, t_end);
+                hh[i] = t1[i] - l.t;
+                run[i] = l.run;
+            }
+            if let Some(i) = stuck {
+                let Some((k, l)) = lanes[i].take() else { continue };
+                out[k] = Some(Err(l.t));
+                refill(self, &mut lanes[i], &mut out);
+                continue;
+            }
+            let x: States<T> = core::array::from_fn(|c| T::from_fn(|i| lanes[i].as_ref().map_or(0.0, |(_, l)| l.x[c])));
+            let k1: States<T> =
+                core::array::from_fn(|c| T::from_fn(|i| lanes[i].as_ref().map_or(0.0, |(_, l)| l.f[c])));
+            let a = match self.attempt(t, (hh, t1), &x, &k1, &run) {
+                Ok(a) => a,
+                Err(i) => {
+                    if let Some((k, l)) = lanes[i].take() {
+                        out[k] = Some(Err(l.t));
+                    }
+                    refill(self, &mut lanes[i], &mut out);
+                    continue;
+                }
+            };
+            for i in 0..T::COUNT {
+                let Some((k, mut l)) = lanes[i].take() else { continue };
+                l.stats.rhs_evals += 6;
+                let lane = |v: &States<T>| -> [f64; N] { core::array::from_fn(|c| v[c].lane(i)) };
+                let (x0, x1) = (lane(&x), lane(&a.x1));
+                let en = error_norm(&tol, i, &x, &a.x1, &a.err);
+                let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
+                if en <= 1.0 && en.is_finite() {
+                    l.stats.accepted += 1;
+                    let factor = if l.rejected_here { factor.min(1.0) } else { factor };
+                    let base = if t1[i] == t_end && hh[i] < l.h { l.h } else { hh[i] };
+                    l.h = (base * factor).min(tol.h_max);
+                    l.rejected_here = false;
+                    let t0 = l.t;
+                    (l.t, l.x, l.f) = (t1[i], x1, lane(&a.k7));
+                    let run_id = l.run.unwrap_or(0);
+                    if self.diverged(run_id, &l.x) {
+                        out[k] = Some(Err(l.t));
+                        refill(self, &mut lanes[i], &mut out);
+                        continue;
+                    }
+                    let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
+                    match self.after_step(&mut l, (t0, x0), &dense) {
+                        Ok(false) => lanes[i] = Some((k, l)),
+                        Ok(true) => {
+                            out[k] = Some(Ok(self.summary(&l)));
+                            refill(self, &mut lanes[i], &mut out);
+                        }
+                        Err(ts) => {
+                            out[k] = Some(Err(ts));
+                            refill(self, &mut lanes[i], &mut out);
+                        }
+                    }
+                } else {
+                    l.stats.rejected += 1;
+                    l.rejected_here = true;
+                    l.h = hh[i] * if en.is_finite() { factor.min(1.0) } else { 0.2 };
+                    lanes[i] = Some((k, l));
+                }
+            }
+        }
+        out.into_iter().map(|o| o.unwrap_or(Err(f64::NAN))).collect()
+    }
+
+    /// Runs up to four `runs` in lockstep: one time and step size, from the largest error.
+    fn lockstep(&mut self, runs: &[usize]) -> Vec<Result<Summary, f64>> {
+        let sh = self.shared;
+        let (tol, t_end) = (sh.tol, sh.sampling.t_end);
+        let mut out: Vec<Option<Result<Summary, f64>>> = vec![None; runs.len()];
+        let mut lanes: Vec<Option<Lane>> = vec![];
+        for (k, &r) in runs.iter().enumerate() {
+            match self.start(r) {
+                Ok(l) => lanes.push(Some(l)),
+                Err(t) => {
+                    out[k] = Some(Err(t));
+                    lanes.push(None);
+                }
+            }
+        }
+        lanes.resize_with(LANES, || None);
+        let mut h = lanes.iter().flatten().map(|l| l.h).fold(f64::INFINITY, f64::min);
+        let (mut t, mut rejected_here) = (0.0, false);
+        while lanes.iter().any(Option::is_some) {
+            let steps = lanes.iter().flatten().map(|l| l.stats.accepted + l.stats.rejected).max().unwrap_or(0);
+            if h < tol.h_min || steps >= STEP_BUDGET {
+                for (k, l) in lanes.iter_mut().enumerate() {
+                    if l.take().is_some() {
+                        out[k] = Some(Err(t));
+                    }
+                }
+                break;
+            }
+            let t1 = step_end(t, h, t_end);
+            let hh = t1 - t;
+            let run: [Option<usize>; LANES] = core::array::from_fn(|i| lanes[i].as_ref().and_then(|l| l.run));
+            let x: States<F64x4> =
+                core::array::from_fn(|c| F64x4::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.x[c])));
+            let k1: States<F64x4> =
+                core::array::from_fn(|c| F64x4::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.f[c])));
+            let a = match self.attempt([t; LANES], ([hh; LANES], [t1; LANES]), &x, &k1, &run) {
+                Ok(a) => a,
+                Err(i) => {
+                    lanes[i] = None;
+                    out[i] = Some(Err(t));
+                    continue;
+                }
+            };
+            let mut en: f64 = 0.0;
+            for (i, l) in lanes.iter_mut().enumerate() {
+                let Some(l) = l else { continue };
+                l.stats.rhs_evals += 6;
+                let e = error_norm(&tol, i, &x, &a.x1, &a.err);
+                en = en.max(if e.is_finite() { e } else { f64::INFINITY });
+            }
+            let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
+            if en <= 1.0 && en.is_finite() {
+                let factor = if rejected_here { factor.min(1.0) } else { factor };
+                let base = if t1 == t_end && hh < h { h } else { hh };
+                h = (base * factor).min(tol.h_max);
+                rejected_here = false;
+                for i in 0..LANES {
+                    let Some(mut l) = lanes[i].take() else { continue };
+                    l.stats.accepted += 1;
+                    let lane = |v: &States<F64x4>| -> [f64; N] { core::array::from_fn(|c| v[c].lane(i)) };
+                    let x0 = lane(&x);
+                    (l.t, l.x, l.f) = (t1, lane(&a.x1), lane(&a.k7));
+                    if self.diverged(l.run.unwrap_or(0), &l.x) {
+                        out[i] = Some(Err(l.t));
+                        continue;
+                    }
+                    let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
+                    match self.after_step(&mut l, (t, x0), &dense) {
+                        Ok(false) => lanes[i] = Some(l),
+                        Ok(true) => out[i] = Some(Ok(self.summary(&l))),
+                        Err(ts) => out[i] = Some(Err(ts)),
+                    }
+                }
+                t = t1;
+            } else {
+                for l in lanes.iter_mut().flatten() {
+                    l.stats.rejected += 1;
+                }
+                rejected_here = true;
+                h = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };
+            }
+        }
+        out.into_iter().map(|o| o.unwrap_or(Err(f64::NAN))).collect()
+    }
+}

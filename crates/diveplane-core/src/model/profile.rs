@@ -18,12 +18,18 @@ pub const MAX_STATIONS: usize = 1000;
 const GAUSS3: [(f64, f64); 3] =
     [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
 
+/// Pieces whose whole-piece moments are formed once (the rest are formed at each call).
+const CACHED_PIECES: usize = 16;
+
 /// A breadth profile `b(x)` (m) along the body axis `x` (m) (positive towards the nose).
 #[derive(Clone, PartialEq)]
 pub struct BreadthProfile {
     /// Stations `(x, b)`, sorted by strictly increasing `x`, at least two; `len` in use.
     table: [(f64, f64); MAX_STATIONS],
     len: usize,
+    /// For the first [`CACHED_PIECES`] pieces: `∫ b x^k dx`, k = 0..3, over the whole piece, and
+    /// its midpoint, as [`BreadthProfile::moments`] would form them (the same bits).
+    whole: [([f64; 4], f64); CACHED_PIECES],
 }
 
 impl core::fmt::Debug for BreadthProfile {
@@ -68,7 +74,13 @@ impl BreadthProfile {
         }
         let mut table = [(0.0, 0.0); MAX_STATIONS];
         table[..stations.len()].copy_from_slice(stations);
-        Ok(Self { table, len: stations.len() })
+        let mut whole = [([0.0; 4], 0.0); CACHED_PIECES];
+        for (cache, seg) in whole.iter_mut().zip(stations.windows(2)) {
+            let ((xa, ba), (xb, bb)) = (seg[0], seg[1]);
+            let (c0, slope) = line(xa, ba, xb, bb);
+            *cache = (piece_moments(xa, xb, c0, slope), (xb + xa) * 0.5);
+        }
+        Ok(Self { table, len: stations.len(), whole })
     }
 
     /// A constant breadth `b` from `x_tail` to `x_nose`.
@@ -155,21 +167,37 @@ impl BreadthProfile {
     pub fn moments(&self, w: f64, q: f64) -> [f64; 4] {
         let mut acc = [0.0; 4];
         let root = if q != 0.0 { Some(w / q) } else { None };
-        for seg in self.stations().windows(2) {
+        for (i, seg) in self.stations().windows(2).enumerate() {
             let (xa, ba) = seg[0];
             let (xb, bb) = seg[1];
-            let slope = (bb - ba) / (xb - xa);
-            let c0 = ba - slope * xa;
             match root {
                 Some(r) if r > xa && r < xb => {
+                    let (c0, slope) = line(xa, ba, xb, bb);
                     moment_piece(w, q, xa, r, c0, slope, &mut acc);
                     moment_piece(w, q, r, xb, c0, slope, &mut acc);
                 }
-                _ => moment_piece(w, q, xa, xb, c0, slope, &mut acc),
+                _ if i < CACHED_PIECES => {
+                    let (piece, mid) = &self.whole[i];
+                    let sign = if w - mid * q < 0.0 { -1.0 } else { 1.0 };
+                    for (a, p) in acc.iter_mut().zip(piece) {
+                        *a += sign * p;
+                    }
+                }
+                _ => {
+                    let (c0, slope) = line(xa, ba, xb, bb);
+                    moment_piece(w, q, xa, xb, c0, slope, &mut acc);
+                }
             }
         }
         acc
     }
+}
+
+/// `(c0, slope)` of the breadth `c0 + slope x` between stations `(xa, ba)` and `(xb, bb)`.
+#[inline]
+fn line(xa: f64, ba: f64, xb: f64, bb: f64) -> (f64, f64) {
+    let slope = (bb - ba) / (xb - xa);
+    (ba - slope * xa, slope)
 }
 
 /// Adds `sgn(u) ∫_lo^hi (c0 + slope x) x^k dx`, k = 0..3, over `[lo, hi]`, on which
@@ -178,15 +206,21 @@ impl BreadthProfile {
 fn moment_piece(w: f64, q: f64, lo: f64, hi: f64, c0: f64, slope: f64, acc: &mut [f64; 4]) {
     let mid = (hi + lo) * 0.5;
     let sign = if w - mid * q < 0.0 { -1.0 } else { 1.0 };
+    for (a, p) in acc.iter_mut().zip(piece_moments(lo, hi, c0, slope)) {
+        *a += sign * p;
+    }
+}
+
+/// `∫_lo^hi (c0 + slope x) x^k dx`, k = 0..3.
+#[inline]
+fn piece_moments(lo: f64, hi: f64, c0: f64, slope: f64) -> [f64; 4] {
     let (l2, h2) = (lo * lo, hi * hi);
     let (l3, h3) = (l2 * lo, h2 * hi);
     let (l4, h4) = (l3 * lo, h3 * hi);
     let (l5, h5) = (l4 * lo, h4 * hi);
     // ∫ x^j dx for j = 0..4
     let d = [hi - lo, (h2 - l2) * 0.5, (h3 - l3) * (1.0 / 3.0), (h4 - l4) * 0.25, (h5 - l5) * 0.2];
-    for (k, a) in acc.iter_mut().enumerate() {
-        *a += sign * (c0 * d[k] + slope * d[k + 1]);
-    }
+    core::array::from_fn(|k| c0 * d[k] + slope * d[k + 1])
 }
 
 /// Adds the integrals over `[lo, hi]`, on which `u = w - x q` keeps one sign.
@@ -208,6 +242,37 @@ fn piece<T: Scalar>(w: T, q: T, lo: T, hi: T, xa: f64, ba: f64, slope: f64, forc
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cached_pieces_give_the_bits_of_pieces_formed_at_each_call() {
+        // 20 pieces: the first 16 cached, the rest formed at each call; states with the
+        // split point w/q on and off the body.
+        let stations: Vec<(f64, f64)> =
+            (0..21).map(|i| (-0.65 + 0.065 * i as f64, 0.02 + 0.004 * ((i * 7) % 5) as f64)).collect();
+        let profile = BreadthProfile::from_stations(&stations).unwrap();
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let (w, q) = (next(), next() * 4.0);
+            let mut want = [0.0; 4];
+            let root = if q != 0.0 { Some(w / q) } else { None };
+            for seg in stations.windows(2) {
+                let ((xa, ba), (xb, bb)) = (seg[0], seg[1]);
+                let (c0, slope) = line(xa, ba, xb, bb);
+                match root {
+                    Some(r) if r > xa && r < xb => {
+                        moment_piece(w, q, xa, r, c0, slope, &mut want);
+                        moment_piece(w, q, r, xb, c0, slope, &mut want);
+                    }
+                    _ => moment_piece(w, q, xa, xb, c0, slope, &mut want),
+                }
+            }
+            assert_eq!(profile.moments(w, q).map(f64::to_bits), want.map(f64::to_bits), "w {w} q {q}");
+        }
+    }
 
     /// Composite Simpson over a fine grid: the brute-force reference.
     fn simpson(profile: &BreadthProfile, w: f64, q: f64, n: usize) -> (f64, f64) {

@@ -47,3 +47,33 @@ fn lockstep_stays_within_the_tolerance_and_takes_the_most_steps() {
     let evals: u64 = per_lane.summaries.iter().map(|s| s.as_ref().unwrap().rhs_evals).sum();
     assert!(per_lane.vector_evals * 4 >= evals - 2 * 8 && per_lane.vector_evals < evals);
 }
+
+#[test]
+fn runs_that_fail_alone_fail_in_the_lanes_and_the_others_keep_their_bits() {
+    // +-90 % on the heave and pitch damping: some plants diverge, the law's b* may vanish.
+    let dir = tempfile::tempdir().unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps/base_fig3_waves.toml");
+    let mut text = std::fs::read_to_string(sweep()).unwrap();
+    text = text.replace("base = \"base_fig3_waves.toml\"", &format!("base = {:?}", base.display().to_string()));
+    text = text.replace("low = -0.25", "low = -0.9").replace("high = 0.25", "high = 0.9");
+    let path = dir.path().join("wide.toml");
+    std::fs::write(&path, text).unwrap();
+    let scenarios = diveplane_sweep::scenarios(&path, 0..24).unwrap();
+    let refs: Vec<_> = scenarios.iter().collect();
+    let alone: Vec<_> = scenarios.iter().map(|s| s.run_summary()).collect();
+    let failures = alone.iter().filter(|r| r.is_err()).count();
+    assert!(failures > 0 && failures < alone.len(), "{failures} of {} failed: pick a wider range", alone.len());
+    let lanes = run(&refs, Control::PerLane).unwrap();
+    for (k, (got, want)) in lanes.summaries.iter().zip(&alone).enumerate() {
+        match (got, want) {
+            (Ok(got), Ok(want)) => {
+                assert_eq!(serde_json::to_string(got).unwrap(), serde_json::to_string(want).unwrap(), "run {k}")
+            }
+            (Err(t), Err(e)) => {
+                let te = e.time().unwrap_or(f64::NAN);
+                assert_eq!(t.to_bits(), te.to_bits(), "run {k}: lanes {t}, alone {e}");
+            }
+            _ => panic!("run {k}: lanes {got:?}, alone {want:?}"),
+        }
+    }
+}

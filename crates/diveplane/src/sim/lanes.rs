@@ -209,16 +209,28 @@ const D: [f64; 6] = [D1, D3, D4, D5, D6, D7];
 /// `base + (k[0] a[0] + k[1] a[1] + ...) h`, summed left to right as the scalar stepper does.
 #[inline(always)]
 fn combine<T: Lanes, const M: usize>(base: Option<&States<T>>, k: [&States<T>; M], a: [f64; M], h: T) -> States<T> {
-    core::array::from_fn(|i| {
+    let mut out = [T::splat(0.0); N];
+    for (i, o) in out.iter_mut().enumerate() {
         let mut s = k[0][i] * a[0];
         for j in 1..M {
             s = s + k[j][i] * a[j];
         }
-        match base {
+        *o = match base {
             Some(x) => x[i] + s * h,
             None => s * h,
-        }
-    })
+        };
+    }
+    out
+}
+
+/// `f(a[i], b[i])` for each component.
+#[inline(always)]
+fn zip<T: Lanes>(a: &States<T>, b: &States<T>, f: impl Fn(T, T) -> T) -> States<T> {
+    let mut out = *a;
+    for (o, &v) in out.iter_mut().zip(b) {
+        *o = f(*o, v);
+    }
+    out
 }
 
 /// The scaled RMS error of lane `i`, as the scalar stepper's.
@@ -348,6 +360,17 @@ impl Runner<'_> {
         Ok(Eval { dx, delta: law.delta, s: law.s, b_star: law.lie.b_star, z_a: law.lie.xi[0], reference: r, forcing })
     }
 
+    /// The rates at one stage; `Err((i, t))`: lane `i`'s law failed at its time `t`.
+    #[inline(always)]
+    fn stage<T: LaneLaw>(
+        &mut self,
+        t: [f64; LANES],
+        x: &States<T>,
+        run: &[Option<usize>; LANES],
+    ) -> Result<States<T>, (usize, f64)> {
+        self.rhs(t, x, run, true).map(|e| e.dx).map_err(|i| (i, t[i]))
+    }
+
     /// One Dormand-Prince attempt in every lane from `(t, x, k1)` with step `hh` (per lane).
     #[allow(clippy::type_complexity)]
     fn attempt<T: LaneLaw>(
@@ -357,24 +380,24 @@ impl Runner<'_> {
         x: &States<T>,
         k1: &States<T>,
         run: &[Option<usize>; LANES],
-    ) -> Result<Attempt<T>, usize> {
+    ) -> Result<Attempt<T>, (usize, f64)> {
         let h = T::from_fn(|i| hh[i]);
         let at = |c: f64| core::array::from_fn(|i| t[i] + c * hh[i]);
         let a21 = h * A21;
-        let y2: States<T> = core::array::from_fn(|i| x[i] + k1[i] * a21 * 1.0);
-        let k2 = self.rhs(at(C2), &y2, run, true)?.dx;
-        let k3 = self.rhs(at(C3), &combine(Some(x), [k1, &k2], A3, h), run, true)?.dx;
-        let k4 = self.rhs(at(C4), &combine(Some(x), [k1, &k2, &k3], A4, h), run, true)?.dx;
-        let k5 = self.rhs(at(C5), &combine(Some(x), [k1, &k2, &k3, &k4], A5, h), run, true)?.dx;
-        let k6 = self.rhs(t1, &combine(Some(x), [k1, &k2, &k3, &k4, &k5], A6, h), run, true)?.dx;
+        let y2 = zip(x, k1, |x, k| x + k * a21 * 1.0);
+        let k2 = self.stage(at(C2), &y2, run)?;
+        let k3 = self.stage(at(C3), &combine(Some(x), [k1, &k2], A3, h), run)?;
+        let k4 = self.stage(at(C4), &combine(Some(x), [k1, &k2, &k3], A4, h), run)?;
+        let k5 = self.stage(at(C5), &combine(Some(x), [k1, &k2, &k3, &k4], A5, h), run)?;
+        let k6 = self.stage(t1, &combine(Some(x), [k1, &k2, &k3, &k4, &k5], A6, h), run)?;
         let x1 = combine(Some(x), [k1, &k3, &k4, &k5, &k6], B, h);
-        let k7 = self.rhs(t1, &x1, run, true)?.dx;
+        let k7 = self.stage(t1, &x1, run)?;
         let ks = [k1, &k3, &k4, &k5, &k6, &k7];
         let err = combine(None, ks, E, h);
         let r5 = combine(None, ks, D, h);
-        let r2: States<T> = core::array::from_fn(|i| x1[i] - x[i]);
-        let r3: States<T> = core::array::from_fn(|i| k1[i] * h - r2[i]);
-        let r4: States<T> = core::array::from_fn(|i| r2[i] - k7[i] * h - r3[i]);
+        let r2 = zip(&x1, x, |a, b| a - b);
+        let r3 = zip(k1, &r2, |k, r| k * h - r);
+        let r4 = zip(&zip(&r2, &k7, |r, k| r - k * h), &r3, |a, b| a - b);
         Ok(Attempt { x1, k7, dense: [r2, r3, r4, r5], err })
     }
 
@@ -535,52 +558,47 @@ impl Runner<'_> {
                 core::array::from_fn(|c| T::from_fn(|i| lanes[i].as_ref().map_or(0.0, |(_, l)| l.f[c])));
             let a = match self.attempt(t, (hh, t1), &x, &k1, &run) {
                 Ok(a) => a,
-                Err(i) => {
-                    if let Some((k, l)) = lanes[i].take() {
-                        out[k] = Some(Err(l.t));
+                Err((i, at)) => {
+                    if let Some((k, _)) = lanes[i].take() {
+                        out[k] = Some(Err(at));
                     }
                     refill(self, &mut lanes[i], &mut out);
                     continue;
                 }
             };
             for i in 0..T::COUNT {
-                let Some((k, mut l)) = lanes[i].take() else { continue };
+                let Some((k, l)) = &mut lanes[i] else { continue };
+                let k = *k;
                 l.stats.rhs_evals += 6;
                 let lane = |v: &States<T>| -> [f64; N] { core::array::from_fn(|c| v[c].lane(i)) };
-                let (x0, x1) = (lane(&x), lane(&a.x1));
                 let en = error_norm(&tol, i, &x, &a.x1, &a.err);
                 let factor = if en == 0.0 { 5.0 } else { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) };
-                if en <= 1.0 && en.is_finite() {
-                    l.stats.accepted += 1;
-                    let factor = if l.rejected_here { factor.min(1.0) } else { factor };
-                    let base = if t1[i] == t_end && hh[i] < l.h { l.h } else { hh[i] };
-                    l.h = (base * factor).min(tol.h_max);
-                    l.rejected_here = false;
-                    let t0 = l.t;
-                    (l.t, l.x, l.f) = (t1[i], x1, lane(&a.k7));
-                    let run_id = l.run.unwrap_or(0);
-                    if self.diverged(run_id, &l.x) {
-                        out[k] = Some(Err(l.t));
-                        refill(self, &mut lanes[i], &mut out);
-                        continue;
-                    }
-                    let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
-                    match self.after_step(&mut l, (t0, x0), &dense) {
-                        Ok(false) => lanes[i] = Some((k, l)),
-                        Ok(true) => {
-                            out[k] = Some(Ok(self.summary(&l)));
-                            refill(self, &mut lanes[i], &mut out);
-                        }
-                        Err(ts) => {
-                            out[k] = Some(Err(ts));
-                            refill(self, &mut lanes[i], &mut out);
-                        }
-                    }
-                } else {
+                if !(en <= 1.0 && en.is_finite()) {
                     l.stats.rejected += 1;
                     l.rejected_here = true;
                     l.h = hh[i] * if en.is_finite() { factor.min(1.0) } else { 0.2 };
-                    lanes[i] = Some((k, l));
+                    continue;
+                }
+                l.stats.accepted += 1;
+                let factor = if l.rejected_here { factor.min(1.0) } else { factor };
+                let base = if t1[i] == t_end && hh[i] < l.h { l.h } else { hh[i] };
+                l.h = (base * factor).min(tol.h_max);
+                l.rejected_here = false;
+                let (t0, x0) = (l.t, lane(&x));
+                (l.t, l.x, l.f) = (t1[i], lane(&a.x1), lane(&a.k7));
+                let ended = if self.diverged(l.run.unwrap_or(0), &l.x) {
+                    Some(Err(l.t))
+                } else {
+                    let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
+                    match self.after_step(l, (t0, x0), &dense) {
+                        Ok(false) => None,
+                        Ok(true) => Some(Ok(self.summary(l))),
+                        Err(ts) => Some(Err(ts)),
+                    }
+                };
+                if let Some(result) = ended {
+                    out[k] = Some(result);
+                    refill(self, &mut lanes[i], &mut out);
                 }
             }
         }
@@ -624,9 +642,9 @@ impl Runner<'_> {
                 core::array::from_fn(|c| F64x4::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.f[c])));
             let a = match self.attempt([t; LANES], ([hh; LANES], [t1; LANES]), &x, &k1, &run) {
                 Ok(a) => a,
-                Err(i) => {
+                Err((i, at)) => {
                     lanes[i] = None;
-                    out[i] = Some(Err(t));
+                    out[i] = Some(Err(at));
                     continue;
                 }
             };

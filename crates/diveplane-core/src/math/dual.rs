@@ -5,20 +5,11 @@
 //! `L_f^3(C~x)` needs. Only the handful of operations the vehicle model uses are
 //! provided; a general crate (num-dual) would do the same with more compile time.
 
+use super::lanes::Arith;
 use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 /// The arithmetic the vehicle model is generic over: `f64` and nested duals.
-pub trait Scalar:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + AddAssign
-    + Add<f64, Output = Self>
-    + Mul<f64, Output = Self>
-{
+pub trait Scalar: Arith + AddAssign {
     /// A constant (zero derivative part).
     fn cst(v: f64) -> Self;
     /// The innermost real value, used for branching (signs, interval splits).
@@ -39,6 +30,13 @@ pub trait Scalar:
         } else {
             self
         }
+    }
+}
+
+impl Arith for f64 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        v
     }
 }
 
@@ -126,6 +124,12 @@ impl<T: Scalar> Mul<f64> for Dual<T> {
     type Output = Self;
     fn mul(self, o: f64) -> Self {
         Self::new(self.re * o, self.eps * o)
+    }
+}
+
+impl<T: Scalar> Arith for Dual<T> {
+    fn splat(v: f64) -> Self {
+        Self::cst(v)
     }
 }
 
@@ -220,6 +224,12 @@ impl<T: Scalar> Mul<f64> for Dual2<T> {
     type Output = Self;
     fn mul(self, o: f64) -> Self {
         Self::new(self.re * o, [self.eps[0] * o, self.eps[1] * o])
+    }
+}
+
+impl<T: Scalar> Arith for Dual2<T> {
+    fn splat(v: f64) -> Self {
+        Self::cst(v)
     }
 }
 

@@ -6,10 +6,9 @@
 //! [`Arith`] is the arithmetic the plant's rows need (`f64`, the dual numbers and `F64x4`);
 //! [`Lanes`] adds what a law needs to look at each lane (`f64` as one lane, and `F64x4`).
 
-use super::dual::Scalar;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// The operations the plant's rows are written in.
+/// The operations the plant's rows are written in (`f64`, the duals of [`super::dual`], `F64x4`).
 pub trait Arith:
     Copy
     + Add<Output = Self>
@@ -22,13 +21,6 @@ pub trait Arith:
 {
     /// The constant `v` in every lane (zero derivative part for duals).
     fn splat(v: f64) -> Self;
-}
-
-impl<T: Scalar> Arith for T {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        T::cst(v)
-    }
 }
 
 /// Values of several runs side by side: `f64` (one run) and [`F64x4`].

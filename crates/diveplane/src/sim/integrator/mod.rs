@@ -152,7 +152,7 @@ fn eval<S: OdeSystem<N>, const N: usize>(
 
 /// End time of a step of nominal size `h` from `t`, snapped to `t_max` when within 1e-6 h of it
 /// (so accumulated round-off never leaves a sliver step before an event or the end).
-fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
+pub(crate) fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
     let end = t + h;
     if end >= t_max - 1e-6 * h.max(f64::EPSILON) {
         t_max

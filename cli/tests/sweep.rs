@@ -476,15 +476,18 @@ fn without_a_terminal_the_sweep_prints_progress_lines() {
     let run = common::output_within(
         common::command()
             .args(["sweep", s(&sweep), "--out", s(&out), "--threads", "1"])
-            .env("DIVEPLANE_PROGRESS_INTERVAL_S", "0.02"),
+            // The 12 runs take about 0.05 s in the lanes.
+            .env("DIVEPLANE_PROGRESS_INTERVAL_S", "0.002"),
         "sweep with progress",
     );
     let err = common::stderr(&run);
     assert!(run.status.success(), "{err}");
-    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("progress: sweep")).collect();
-    assert!(lines.len() >= 2, "at least two progress lines in a sweep of 12 runs at 0.02 s:\n{err}");
-    assert!(lines.iter().all(|l| l.ends_with(" elapsed")), "{err}");
-    // Lines count runs of the 12; once two runs are done, they give a rate and the time left.
+    let all: Vec<&str> = err.lines().filter(|l| l.starts_with("progress: sweep")).collect();
+    assert!(all.iter().all(|l| l.ends_with(" elapsed")), "{err}");
+    // Once the sweep has read its plan, lines count runs of the 12; once runs are done, they
+    // give a rate and the time left.
+    let lines: Vec<&str> = all.iter().copied().skip_while(|l| !l.contains("/12 runs")).collect();
+    assert!(lines.len() >= 2, "at least two counted progress lines in a sweep of 12 runs at 0.002 s:\n{err}");
     assert!(lines.iter().all(|l| l.contains("/12 runs")), "{err}");
     let rated: Vec<&&str> = lines.iter().filter(|l| l.contains(" runs/s, about ")).collect();
     assert!(!rated.is_empty() && rated.iter().all(|l| l.contains(" left, ")), "{err}");

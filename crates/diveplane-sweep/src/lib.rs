@@ -214,8 +214,9 @@ impl Runner<'_> {
     /// is kept. Loops that `sim::lanes` covers run four at a time in its lanes, which give
     /// each run the bits of `Scenario::run_summary` (a test); the others, and any run that
     /// fails there, run alone, so that a failure's row carries the scalar run's error.
-    fn run_group(&self, ids: &[u64]) -> Vec<Row> {
+    fn run_group(&self, ids: &[u64], progress: &(dyn Fn(usize) + Sync)) -> Vec<Row> {
         let built: Vec<Built> = ids.iter().map(|&id| self.build(id)).collect();
+        progress(built.iter().filter(|b| matches!(b, Built::Failed(_))).count());
         let ready: Vec<&Scenario> = built
             .iter()
             .filter_map(|b| match b {
@@ -223,7 +224,10 @@ impl Runner<'_> {
                 Built::Failed(_) => None,
             })
             .collect();
-        let mut lanes = lanes::run(&ready, lanes::Control::PerLane).map(|r| r.summaries.into_iter()).ok();
+        let mut lanes = lanes::run_with_progress(&ready, lanes::Control::PerLane, &mut |n| progress(n))
+            .map(|r| r.summaries.into_iter())
+            .ok();
+        let alone = lanes.is_none();
         drop(ready);
         built
             .into_iter()
@@ -234,6 +238,9 @@ impl Runner<'_> {
                         Some(Ok(summary)) => Ok(summary),
                         _ => scenario.run_summary(),
                     };
+                    if alone {
+                        progress(1);
+                    }
                     self.row(id, params, summary)
                 }
             })
@@ -398,6 +405,8 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
             p(done as u64, total, failed.load(Ordering::Relaxed) as u64);
         }
     };
+    // The total from the start: a group's first run ends some milliseconds in.
+    report(0);
     let mut written = 0;
     let mut done = 0;
     let mut kept = 0;
@@ -431,13 +440,14 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
             batch
                 .par_chunks(GROUP)
                 .flat_map_iter(|ids| {
-                    let rows = runner.run_group(ids);
-                    for row in &rows {
-                        if row.status != Status::Ok {
-                            failed.fetch_add(1, Ordering::Relaxed);
+                    let ended = |n: usize| {
+                        if n > 0 {
+                            report(finished.fetch_add(n, Ordering::Relaxed) + n);
                         }
-                        report(finished.fetch_add(1, Ordering::Relaxed) + 1);
-                    }
+                    };
+                    let rows = runner.run_group(ids, &ended);
+                    let failures = rows.iter().filter(|row| row.status != Status::Ok).count();
+                    failed.fetch_add(failures, Ordering::Relaxed);
                     rows
                 })
                 .collect()

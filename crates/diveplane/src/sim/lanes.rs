@@ -22,7 +22,7 @@ use super::integrator::dopri5::{
     A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, B1, B3, B4, B5, B6, C2, C3, C4, C5, D1,
     D3, D4, D5, D6, D7, E1, E3, E4, E5, E6, E7,
 };
-use super::integrator::{StepStats, Tolerances};
+use super::integrator::{step_end, StepStats, Tolerances};
 use super::Sample;
 use crate::control::{DorsalOnlyController, DorsalOutput, LawError, MAX_DIAGNOSTICS};
 use crate::disturbance::{Disturbance, Disturbances};
@@ -132,6 +132,15 @@ fn case(s: &Scenario) -> Result<(Case<'_>, Shared<'_>), LanesError> {
 /// Runs `scenarios` (all with the same Eq. (56) law, command, tolerances and sampling) with
 /// `control`, and returns their summaries in order.
 pub fn run(scenarios: &[&Scenario], control: Control) -> Result<LaneRuns, LanesError> {
+    run_with_progress(scenarios, control, &mut |_| {})
+}
+
+/// [`run`], calling `progress(n)` as runs end (`n` more have ended since the last call).
+pub fn run_with_progress(
+    scenarios: &[&Scenario],
+    control: Control,
+    progress: &mut dyn FnMut(usize),
+) -> Result<LaneRuns, LanesError> {
     let mut cases = Vec::with_capacity(scenarios.len());
     let mut shared: Option<Shared> = None;
     for s in scenarios {
@@ -151,7 +160,7 @@ pub fn run(scenarios: &[&Scenario], control: Control) -> Result<LaneRuns, LanesE
         cases.push(c);
     }
     let Some(shared) = shared else { return Ok(LaneRuns { summaries: Vec::new(), vector_evals: 0 }) };
-    let mut runner = Runner { shared: &shared, cases: &cases, vector_evals: 0 };
+    let mut runner = Runner { shared: &shared, cases: &cases, vector_evals: 0, progress };
     let summaries = match control {
         Control::Scalar => (0..cases.len()).map(|i| runner.per_lane::<f64>(&[i])).flat_map(|v| v.into_iter()).collect(),
         Control::PerLane => runner.per_lane::<F64x4>(&(0..cases.len()).collect::<Vec<_>>()),
@@ -243,15 +252,6 @@ fn error_norm<T: Lanes>(tol: &Tolerances, i: usize, x: &States<T>, x1: &States<T
     (acc / N as f64).sqrt()
 }
 
-fn step_end(t: f64, h: f64, t_max: f64) -> f64 {
-    let end = t + h;
-    if end >= t_max - 1e-6 * h.max(f64::EPSILON) {
-        t_max
-    } else {
-        end
-    }
-}
-
 /// One attempted step in every lane.
 struct Attempt<T> {
     x1: States<T>,
@@ -278,6 +278,16 @@ struct Runner<'a> {
     shared: &'a Shared<'a>,
     cases: &'a [Case<'a>],
     vector_evals: u64,
+    progress: &'a mut dyn FnMut(usize),
+}
+
+/// Reports the runs of `out` that ended since `seen` runs had.
+fn report_ended(progress: &mut dyn FnMut(usize), out: &[Option<Result<Summary, f64>>], seen: &mut usize) {
+    let ended = out.iter().filter(|o| o.is_some()).count();
+    if ended > *seen {
+        progress(ended - *seen);
+        *seen = ended;
+    }
 }
 
 /// The law, the wave and the command model in every lane, and the loop's rates.
@@ -531,7 +541,9 @@ impl Runner<'_> {
         for slot in lanes.iter_mut() {
             refill(self, slot, &mut out);
         }
+        let mut seen = 0;
         while lanes.iter().any(Option::is_some) {
+            report_ended(self.progress, &out, &mut seen);
             let mut t = [0.0; LANES];
             let (mut hh, mut t1) = ([0.0; LANES], [0.0; LANES]);
             let mut run = [None; LANES];
@@ -602,6 +614,7 @@ impl Runner<'_> {
                 }
             }
         }
+        report_ended(self.progress, &out, &mut seen);
         out.into_iter().map(|o| o.unwrap_or(Err(f64::NAN))).collect()
     }
 
@@ -623,7 +636,9 @@ impl Runner<'_> {
         lanes.resize_with(LANES, || None);
         let mut h = lanes.iter().flatten().map(|l| l.h).fold(f64::INFINITY, f64::min);
         let (mut t, mut rejected_here) = (0.0, false);
+        let mut seen = 0;
         while lanes.iter().any(Option::is_some) {
+            report_ended(self.progress, &out, &mut seen);
             let steps = lanes.iter().flatten().map(|l| l.stats.accepted + l.stats.rejected).max().unwrap_or(0);
             if h < tol.h_min || steps >= STEP_BUDGET {
                 for (k, l) in lanes.iter_mut().enumerate() {
@@ -687,6 +702,7 @@ impl Runner<'_> {
                 h = hh * if en.is_finite() { factor.min(1.0) } else { 0.2 };
             }
         }
+        report_ended(self.progress, &out, &mut seen);
         out.into_iter().map(|o| o.unwrap_or(Err(f64::NAN))).collect()
     }
 }

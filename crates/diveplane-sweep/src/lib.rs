@@ -224,23 +224,36 @@ impl Runner<'_> {
                 Built::Failed(_) => None,
             })
             .collect();
-        let mut lanes = lanes::run_with_progress(&ready, lanes::Control::PerLane, &mut |n| progress(n))
-            .map(|r| r.summaries.into_iter())
-            .ok();
-        let alone = lanes.is_none();
+        // A run that fails in the lanes runs again alone, for the scalar run's error; a group
+        // the lanes refuse (laws that differ, say) runs alone in parallel.
+        let summaries: Vec<Result<Summary, Box<SimError>>> =
+            match lanes::run_with_progress(&ready, lanes::Control::PerLane, &mut |n| progress(n)) {
+                Ok(r) => r
+                    .summaries
+                    .into_iter()
+                    .zip(&ready)
+                    .map(|(lane, s)| match lane {
+                        Ok(summary) => Ok(summary),
+                        Err(_) => s.run_summary(),
+                    })
+                    .collect(),
+                Err(_) => ready
+                    .par_iter()
+                    .map(|s| {
+                        let summary = s.run_summary();
+                        progress(1);
+                        summary
+                    })
+                    .collect(),
+            };
         drop(ready);
+        let mut summaries = summaries.into_iter();
         built
             .into_iter()
             .map(|b| match b {
                 Built::Failed(row) => row,
-                Built::Ready { id, params, scenario } => {
-                    let summary = match lanes.as_mut().and_then(Iterator::next) {
-                        Some(Ok(summary)) => Ok(summary),
-                        _ => scenario.run_summary(),
-                    };
-                    if alone {
-                        progress(1);
-                    }
+                Built::Ready { id, params, .. } => {
+                    let summary = summaries.next().expect("one summary per built scenario");
                     self.row(id, params, summary)
                 }
             })
@@ -405,8 +418,7 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
             p(done as u64, total, failed.load(Ordering::Relaxed) as u64);
         }
     };
-    // The total from the start: a group's first run ends some milliseconds in.
-    report(0);
+    let mut announced = false;
     let mut written = 0;
     let mut done = 0;
     let mut kept = 0;
@@ -435,6 +447,12 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
         let stopped = opts.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst));
         if stopped || opts.stop_after_batches.is_some_and(|n| written >= n) {
             return Err(SweepError::Interrupted { done, total: ids.len(), dir: out.display().to_string() });
+        }
+        if !announced {
+            // The total (and the runs kept so far) before the first group: its first run ends
+            // some milliseconds in.
+            report(finished.load(Ordering::Relaxed));
+            announced = true;
         }
         let rows: Vec<Row> = pool.install(|| {
             batch

@@ -339,10 +339,12 @@ impl Runner<'_> {
         let r = core::array::from_fn(|k| T::from_fn(|i| reference[i][k]));
         let law = T::camber(sh.law, p, tr, m, x[4], r).map_err(|_| {
             (0..lanes)
+                .filter(|&i| run[i].is_some())
                 .find(|&i| {
                     let pi = p.map(|v| v.lane(i));
                     sh.law.camber_lanes(pi, trig[i], moments[i], x[4].lane(i), reference[i]).is_err()
                 })
+                .or_else(|| (0..lanes).find(|&i| run[i].is_some()))
                 .unwrap_or(0)
         })?;
         let mut dx = [T::splat(0.0); N];
@@ -551,7 +553,9 @@ impl Runner<'_> {
             for (i, slot) in lanes.iter().enumerate() {
                 let Some((_, l)) = slot else { continue };
                 // The scalar driver's failures (its run gives the error).
-                if l.h < tol.h_min || l.stats.accepted + l.stats.rejected >= STEP_BUDGET {
+                // (The driver checks the budget before each step, not before each retry.)
+                let budget = !l.rejected_here && l.stats.accepted + l.stats.rejected >= STEP_BUDGET;
+                if l.h < tol.h_min || budget {
                     stuck = Some(i);
                 }
                 t[i] = l.t;
@@ -565,9 +569,12 @@ impl Runner<'_> {
                 refill(self, &mut lanes[i], &mut out);
                 continue;
             }
-            let x: States<T> = core::array::from_fn(|c| T::from_fn(|i| lanes[i].as_ref().map_or(0.0, |(_, l)| l.x[c])));
-            let k1: States<T> =
-                core::array::from_fn(|c| T::from_fn(|i| lanes[i].as_ref().map_or(0.0, |(_, l)| l.f[c])));
+            // An idle lane holds the first live one's state (with no step), which its law
+            // has passed: it cannot fail.
+            let donor = lanes.iter().position(Option::is_some).unwrap_or(0);
+            let of = |i: usize| lanes[i].as_ref().or(lanes[donor].as_ref()).map(|(_, l)| l);
+            let x: States<T> = core::array::from_fn(|c| T::from_fn(|i| of(i).map_or(0.0, |l| l.x[c])));
+            let k1: States<T> = core::array::from_fn(|c| T::from_fn(|i| of(i).map_or(0.0, |l| l.f[c])));
             let a = match self.attempt(t, (hh, t1), &x, &k1, &run) {
                 Ok(a) => a,
                 Err((i, at)) => {
@@ -640,7 +647,7 @@ impl Runner<'_> {
         while lanes.iter().any(Option::is_some) {
             report_ended(self.progress, &out, &mut seen);
             let steps = lanes.iter().flatten().map(|l| l.stats.accepted + l.stats.rejected).max().unwrap_or(0);
-            if h < tol.h_min || steps >= STEP_BUDGET {
+            if h < tol.h_min || (!rejected_here && steps >= STEP_BUDGET) {
                 for (k, l) in lanes.iter_mut().enumerate() {
                     if l.take().is_some() {
                         out[k] = Some(Err(t));
@@ -650,14 +657,16 @@ impl Runner<'_> {
             }
             let t1 = step_end(t, h, t_end);
             let hh = t1 - t;
-            let run: [Option<usize>; LANES] = core::array::from_fn(|i| lanes[i].as_ref().and_then(|l| l.run));
-            let x: States<F64x4> =
-                core::array::from_fn(|c| F64x4::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.x[c])));
-            let k1: States<F64x4> =
-                core::array::from_fn(|c| F64x4::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.f[c])));
+            // An idle lane repeats the first live one, so that it fails only with it.
+            let donor = lanes.iter().position(Option::is_some).unwrap_or(0);
+            let of = |i: usize| lanes[i].as_ref().or(lanes[donor].as_ref());
+            let run: [Option<usize>; LANES] = core::array::from_fn(|i| of(i).and_then(|l| l.run));
+            let x: States<F64x4> = core::array::from_fn(|c| F64x4::from_fn(|i| of(i).map_or(0.0, |l| l.x[c])));
+            let k1: States<F64x4> = core::array::from_fn(|c| F64x4::from_fn(|i| of(i).map_or(0.0, |l| l.f[c])));
             let a = match self.attempt([t; LANES], ([hh; LANES], [t1; LANES]), &x, &k1, &run) {
                 Ok(a) => a,
                 Err((i, at)) => {
+                    let i = if lanes[i].is_some() { i } else { donor };
                     lanes[i] = None;
                     out[i] = Some(Err(at));
                     continue;

@@ -139,6 +139,14 @@ impl DepthCommand {
     }
 }
 
+/// How many inputs a law that runs in SIMD lanes evaluates at once in [`DepthLaw::commands`]:
+/// the width of [`crate::math::lanes::F64x4`].
+pub const SAMPLE_BATCH: usize = 4;
+
+/// The most states of its own a law may have for [`DepthLaw::commands`]' default (the
+/// simulator's loop holds 16 states in all, 4 of them the plant's).
+pub const MAX_AUX: usize = 12;
+
 /// A continuous depth law on the dorsal camber.
 pub trait DepthLaw {
     /// Short name, as written in outputs.
@@ -163,6 +171,19 @@ pub trait DepthLaw {
     }
     /// The camber command, and the time derivatives of the law's states in `aux_rates`.
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError>;
+    /// The commands at several inputs (output samples, whose rates of the law's states are
+    /// dropped), in order into `out` (at least as long as `inputs`). Entry `i` has the bits
+    /// of [`DepthLaw::command`] at `inputs[i]`. At the first input where the law fails, returns
+    /// its index and error, the entries before it written. The default calls
+    /// [`DepthLaw::command`] once per input; a law whose closed form runs in SIMD lanes
+    /// ([`crate::math::lanes`]) evaluates [`SAMPLE_BATCH`] at a time.
+    fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        let mut rates = [0.0; MAX_AUX];
+        for (i, (input, out)) in inputs.iter().zip(out).enumerate() {
+            *out = self.command(input, &mut rates[..input.aux.len().min(MAX_AUX)]).map_err(|e| (i, e))?;
+        }
+        Ok(())
+    }
     /// The law's switching functions at `input`, into `out` (at most [`MAX_SWITCHING`]):
     /// values whose sign changes mark where the camber it asks for stops being smooth in the
     /// state, such as the corners of sat(S/epsilon). An adaptive stepper that locates kinks

@@ -205,3 +205,85 @@ fn the_switching_functions_vanish_on_the_laws_corners() {
     };
     assert!(kink(nose * q) > 100.0 * kink(0.5 * nose * q), "{} {}", kink(nose * q), kink(0.5 * nose * q));
 }
+
+/// The law's inputs at the states `xs`, with varied integrals and references.
+fn inputs(xs: &[[f64; 4]]) -> Vec<diveplane::control::DepthInput<'static>> {
+    const AUX: [f64; 3] = [0.0, -0.7, 2.5];
+    xs.iter()
+        .enumerate()
+        .map(|(i, &x)| diveplane::control::DepthInput {
+            t: i as f64,
+            x,
+            aux: std::slice::from_ref(&AUX[i % 3]),
+            reference: [1.0, 0.1 * i as f64, -0.02, 0.003 * i as f64],
+            foil: Default::default(),
+            camber_max: f64::INFINITY,
+            // Half of them leave sin and cos to the law.
+            sin_cos_theta: (i % 2 == 0).then(|| x[3].sin_cos()),
+        })
+        .collect()
+}
+
+/// `commands` against `command` one input at a time: the same bits in every field, and
+/// the first failure's index and error.
+fn check_batch(c: &DorsalOnlyController, xs: &[[f64; 4]]) -> Result<(), TestCaseError> {
+    use diveplane::control::{DepthCommand, DepthLaw};
+    let inputs = inputs(xs);
+    let mut batch = vec![DepthCommand::new(f64::NAN, f64::NAN); xs.len()];
+    let batched = c.commands(&inputs, &mut batch);
+    let alone: Vec<_> = inputs.iter().map(|input| c.command(input, &mut [0.0])).collect();
+    let first_failure = alone.iter().position(|r| r.is_err());
+    match (batched, first_failure) {
+        (Ok(()), None) => {}
+        (Err((k, e)), Some(f)) => {
+            prop_assert_eq!(k, f);
+            prop_assert_eq!(Err(e), alone[f]);
+        }
+        (b, f) => prop_assert!(false, "batched {:?}, alone first fails at {:?}", b, f),
+    }
+    let bits = |d: &DepthCommand| {
+        let m = d.breadth_moments.unwrap_or([f64::NAN; 4]);
+        [d.delta, d.output, d.diagnostics[0], d.diagnostics[1], d.diagnostics[2], m[0], m[1], m[2], m[3]]
+            .map(f64::to_bits)
+    };
+    for (got, want) in batch.iter().zip(&alone).take(first_failure.unwrap_or(xs.len())) {
+        prop_assert_eq!(bits(got), bits(want.as_ref().unwrap()));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+    /// The batched law (Eq. 56 in F64x4 lanes, four inputs per pass) that output samples use.
+    #[test]
+    fn batched_commands_have_the_bits_of_one_at_a_time(
+        xs in prop::collection::vec(
+            (-2.0..5.0f64, -0.3..0.3f64, -0.3..0.3f64, -0.5..0.5f64).prop_map(|(z, w, q, t)| [z, w, q, t]),
+            1..11,
+        ),
+    ) {
+        let (c, _) = controller();
+        check_batch(&c, &xs)?;
+        // With a b* floor near b*(0), some inputs fail: the batch stops at the first.
+        let p = VehicleParams::load(&common::paper_vehicle()).unwrap();
+        let model = VehicleModel::new(&p);
+        let gains = DorsalOnlyGains { min_b_star_fraction: 0.98, ..DorsalOnlyGains::default() };
+        let strict = DorsalOnlyController::new(model.clone(), &analyze(&model).unwrap(), gains).unwrap();
+        check_batch(&strict, &xs)?;
+    }
+}
+
+#[test]
+fn batched_commands_stop_at_the_first_failure() {
+    use diveplane::control::DepthLaw;
+    let p = VehicleParams::load(&common::paper_vehicle()).unwrap();
+    let model = VehicleModel::new(&p);
+    let gains = DorsalOnlyGains { min_b_star_fraction: 0.98, ..DorsalOnlyGains::default() };
+    let strict = DorsalOnlyController::new(model.clone(), &analyze(&model).unwrap(), gains).unwrap();
+    // At rest b* is b*(0), which passes; sinking and pitched, it falls below the floor.
+    let xs: Vec<[f64; 4]> =
+        (0..10).map(|i| if i < 5 || i % 2 == 0 { [0.5, 0.0, 0.0, 0.0] } else { [0.5, -0.15, 0.0, 0.1] }).collect();
+    let failures = inputs(&xs).iter().filter(|input| strict.command(input, &mut [0.0]).is_err()).count();
+    assert!(failures > 0 && failures < xs.len(), "{failures} of {} fail", xs.len());
+    check_batch(&strict, &xs).unwrap();
+}

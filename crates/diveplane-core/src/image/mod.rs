@@ -43,7 +43,7 @@
 
 use crate::autopilot::{Autopilot, AutopilotError};
 use crate::estimation::{Ekf, EkfSettings, OnboardEstimator, SettingsError, WaveFilter, WaveFilterSettings};
-use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
+use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING};
 use crate::laws::{DorsalOnlyGains, DorsalOnlyLaw, Switching};
 use crate::model::{BreadthProfile, PlantModel, ProfileError, MAX_STATIONS};
 use core::fmt;
@@ -153,6 +153,21 @@ impl DepthLaw for ImageLaw {
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         match self {
             Self::DorsalOnly(l) => l.command(input, aux_rates),
+        }
+    }
+    fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        match self {
+            Self::DorsalOnly(l) => l.commands(inputs, out),
+        }
+    }
+    fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
+        match self {
+            Self::DorsalOnly(l) => l.switching(input, out),
+        }
+    }
+    fn crossflow_profile(&self) -> Option<&BreadthProfile> {
+        match self {
+            Self::DorsalOnly(l) => l.crossflow_profile(),
         }
     }
 }

@@ -16,9 +16,11 @@
 //! ([`DorsalOnlyLaw::lie_terms_dual`]) are kept as the reference the tests compare
 //! against. The surface is Eq. (52) and the law Eq. (56).
 
-use crate::law::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SLIDING_VARIABLE};
+use crate::law::{
+    DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError, MAX_SWITCHING, SAMPLE_BATCH, SLIDING_VARIABLE,
+};
 use crate::math::dual::{seed, Dual2, Scalar};
-use crate::math::lanes::Lanes;
+use crate::math::lanes::{F64x4, Lanes};
 use crate::model::{BreadthProfile, PlantModel};
 use core::ops::{Add, Mul, Sub};
 
@@ -416,6 +418,12 @@ impl DorsalOnlyLaw {
     }
 }
 
+/// Eq. (56)'s command: camber `delta` for output `z_a`, with S and b* as its diagnostics and
+/// the breadth moments it used.
+fn depth_command(delta: f64, z_a: f64, s: f64, b_star: f64, moments: [f64; 4]) -> DepthCommand {
+    DepthCommand { breadth_moments: Some(moments), ..DepthCommand::new(delta, z_a).with_diagnostics(&[s, b_star]) }
+}
+
 fn dot(c: &[f64; 4], x: &[f64; 4]) -> f64 {
     c.iter().zip(x).map(|(a, b)| a * b).sum()
 }
@@ -451,8 +459,41 @@ impl DepthLaw for DorsalOnlyLaw {
         // camber is past its limit and integrating would push it further out.
         let pushes_out = out.delta.abs() > input.camber_max && out.delta * rate / out.lie.b_star < 0.0;
         aux_rates[0] = if self.gains.anti_windup && pushes_out { 0.0 } else { rate };
-        let command = DepthCommand::new(out.delta, out.lie.xi[0]).with_diagnostics(&[out.s, out.lie.b_star]);
-        Ok(DepthCommand { breadth_moments: Some(moments), ..command })
+        Ok(depth_command(out.delta, out.lie.xi[0], out.s, out.lie.b_star, moments))
+    }
+    /// [`SAMPLE_BATCH`] inputs at a time in one pass of [`Self::camber_lanes`] on `F64x4`,
+    /// which gives each lane the bits of [`DepthLaw::command`]; a short last batch repeats its
+    /// last input. A batch where any lane fails is evaluated one input at a time, so that each
+    /// gets its own result.
+    fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        for (chunk, (batch, out)) in inputs.chunks(SAMPLE_BATCH).zip(out.chunks_mut(SAMPLE_BATCH)).enumerate() {
+            let input = |i: usize| &batch[i.min(batch.len() - 1)];
+            let lanes = |f: &dyn Fn(&DepthInput) -> f64| F64x4::from_fn(|i| f(input(i)));
+            let trig: [(f64, f64); SAMPLE_BATCH] = core::array::from_fn(|i| {
+                let x = input(i);
+                x.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(x.x[3]))
+            });
+            let moments: [[f64; 4]; SAMPLE_BATCH] =
+                core::array::from_fn(|i| self.model.profile().moments(input(i).x[1], input(i).x[2]));
+            let x = core::array::from_fn(|j| lanes(&|input| input.x[j]));
+            let reference = core::array::from_fn(|j| lanes(&|input| input.reference[j]));
+            let sin_cos = (F64x4::from_fn(|i| trig[i].0), F64x4::from_fn(|i| trig[i].1));
+            let m = core::array::from_fn(|j| F64x4::from_fn(|i| moments[i][j]));
+            match self.camber_lanes(x, sin_cos, m, lanes(&|input| input.aux[0]), reference) {
+                Ok(law) => {
+                    for (i, out) in out.iter_mut().take(batch.len()).enumerate() {
+                        let (delta, z_a, s, b_star) = (law.delta, law.lie.xi[0], law.s, law.lie.b_star);
+                        *out = depth_command(delta.lane(i), z_a.lane(i), s.lane(i), b_star.lane(i), moments[i]);
+                    }
+                }
+                Err(_) => {
+                    for (i, (input, out)) in batch.iter().zip(out.iter_mut()).enumerate() {
+                        *out = self.command(input, &mut [0.0]).map_err(|e| (chunk * SAMPLE_BATCH + i, e))?;
+                    }
+                }
+            }
+        }
+        Ok(())
     }
     fn crossflow_profile(&self) -> Option<&BreadthProfile> {
         Some(self.model.profile())

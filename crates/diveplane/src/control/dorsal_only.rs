@@ -72,6 +72,9 @@ impl DepthLaw for DorsalOnlyController {
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         self.law.command(input, aux_rates)
     }
+    fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        self.law.commands(inputs, out)
+    }
     fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
         self.law.switching(input, out)
     }

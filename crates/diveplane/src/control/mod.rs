@@ -23,7 +23,7 @@ pub use feedforward::{FeedforwardMode, ReferenceFeedforward};
 pub use governor::{GovernorSettings, ReferenceGovernor};
 pub use law::{
     DepthCommand, DepthInput, DepthLaw, Diagnostic, FoilForcing, HeldFoils, LawError, PitchLaw, PitchRequest,
-    MAX_DIAGNOSTICS, MAX_ESTIMATES, MAX_SWITCHING, SLIDING_VARIABLE,
+    MAX_DIAGNOSTICS, MAX_ESTIMATES, MAX_SWITCHING, SAMPLE_BATCH, SLIDING_VARIABLE,
 };
 
 /// Why a controller or command generator could not be built or evaluated.

@@ -367,15 +367,20 @@ where
     }
 }
 
-/// Integrates `sys` from `x0` at t = 0 to `sampling.t_end`, calling `observe(sys, t, x)`
-/// at every sample time (after any event due then). Returns the system (with its discrete
-/// state, also after a failure) and the stepper's counters.
+/// The most samples [`integrate`] hands its observer at once.
+pub const SAMPLE_CHUNK: usize = 16;
+
+/// Integrates `sys` from `x0` at t = 0 to `sampling.t_end`, calling `observe(sys, ts, xs)`
+/// with every sample time in order (after any event due then), up to [`SAMPLE_CHUNK`] of one
+/// step at a time, so that the observer can evaluate them together. The observer returns
+/// the index of the first sample it failed at, and why. Returns the system (with its
+/// discrete state, also after a failure) and the stepper's counters.
 pub fn integrate<S, St, const N: usize>(
     sys: S,
     stepper: St,
     x0: SVector<f64, N>,
     sampling: Sampling,
-    mut observe: impl FnMut(&S, f64, &SVector<f64, N>) -> Result<(), S::Fault>,
+    mut observe: impl FnMut(&S, &[f64], &[SVector<f64, N>]) -> Result<(), (usize, S::Fault)>,
 ) -> (S, Result<StepStats, SimError>)
 where
     S: Monitored<N>,
@@ -398,7 +403,7 @@ where
 fn sample_all<S, St, const N: usize>(
     sim: &mut Simulation<S, St, N>,
     sampling: Sampling,
-    observe: &mut impl FnMut(&S, f64, &SVector<f64, N>) -> Result<(), S::Fault>,
+    observe: &mut impl FnMut(&S, &[f64], &[SVector<f64, N>]) -> Result<(), (usize, S::Fault)>,
 ) -> Result<(), SimError>
 where
     S: Monitored<N>,
@@ -407,25 +412,34 @@ where
 {
     sim.start()?;
     let names: Vec<&'static str> = sim.system().state_names().to_vec();
+    let mut observe_all = |sys: &S, ts: &[f64], xs: &[SVector<f64, N>]| {
+        observe(sys, ts, xs).map_err(|(k, e)| fault(&names, ts[k], &xs[k], e))
+    };
     let x0 = *sim.x();
-    observe(sim.system(), 0.0, &x0).map_err(|e| fault(&names, 0.0, &x0, e))?;
+    observe_all(sim.system(), &[0.0], &[x0])?;
     let n_samples = sampling.count();
     let mut next = 1;
+    let mut ts = [0.0; SAMPLE_CHUNK];
+    let mut xs = [SVector::<f64, N>::zeros(); SAMPLE_CHUNK];
     while sim.advance()? {
         let Some(step) = sim.last_step() else { break };
         let end = step.end.t;
         // Samples strictly inside the step come before any event at its end; a sample at the
         // end itself sees the state after the event.
         while next < n_samples && sampling.time(next) < end {
-            let ts = sampling.time(next);
-            let xs = step.at(ts);
-            observe(sim.system(), ts, &xs).map_err(|e| fault(&names, ts, &xs, e))?;
-            next += 1;
+            let mut n = 0;
+            while n < SAMPLE_CHUNK && next < n_samples && sampling.time(next) < end {
+                ts[n] = sampling.time(next);
+                xs[n] = step.at(ts[n]);
+                n += 1;
+                next += 1;
+            }
+            observe_all(sim.system(), &ts[..n], &xs[..n])?;
         }
         sim.handle_events()?;
         if next < n_samples && sampling.time(next) == end {
             let x = *sim.x();
-            observe(sim.system(), end, &x).map_err(|e| fault(&names, end, &x, e))?;
+            observe_all(sim.system(), &[end], &[x])?;
             next += 1;
         }
     }

@@ -70,6 +70,9 @@ impl DepthLaw for ScenarioDepthLaw {
     fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
         self.0.command(input, aux_rates)
     }
+    fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        self.0.commands(inputs, out)
+    }
     fn switching(&self, input: &DepthInput, out: &mut [f64; MAX_SWITCHING]) -> usize {
         self.0.switching(input, out)
     }

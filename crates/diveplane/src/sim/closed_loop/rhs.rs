@@ -7,6 +7,7 @@ use super::{ClosedLoop, LoopState, Sample, MAX_STATES};
 use crate::control::{ControlError, DepthCommand, DepthInput, DepthLaw, PitchLaw, ReferenceGovernor};
 use crate::disturbance::Disturbance;
 use crate::foils::FoilForcing;
+use crate::sim::driver::SAMPLE_CHUNK;
 use crate::sim::integrator::{OdeSystem, MAX_SWITCHING};
 use crate::vehicle::{FlowKinematics, Forcing};
 use diveplane_core::law::MAX_SWITCHING as LAW_SWITCHING;
@@ -32,8 +33,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     /// command model's states go into `dx` (the plant's rows are left to [`Self::plant_rates`]).
     #[inline]
     pub(super) fn control(&self, t: f64, x: &LoopState, dx: &mut LoopState) -> Result<Control, ControlError> {
-        let p = [x[0], x[1], x[2], x[3]];
-        let trig = diveplane_core::math::sin_cos(p[3]);
+        let trig = diveplane_core::math::sin_cos(x[3]);
         let (off, gov) = (self.offset(), self.reference_offset());
         let foil = self.foil_forcing(t);
         let (command, reference) = match &self.computer {
@@ -44,6 +44,23 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
                 (self.depth.command(&input, &mut dx.as_mut_slice()[off..gov])?, input.reference)
             }
         };
+        Ok(self.control_given(t, x, dx, command, reference, foil, trig))
+    }
+
+    /// [`Self::control`] with the law's `command` (for `reference`) given.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn control_given(
+        &self,
+        t: f64,
+        x: &LoopState,
+        dx: &mut LoopState,
+        command: DepthCommand,
+        reference: [f64; 4],
+        foil: FoilForcing,
+        trig: (f64, f64),
+    ) -> Control {
+        let p = [x[0], x[1], x[2], x[3]];
         let applied = if self.camber.has_state() {
             dx[4] = self.camber.rate(x[4], command.delta);
             x[4]
@@ -61,7 +78,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         }
         // On a vehicle computer the held command's moments belong to the last tick's state.
         let moments = command.breadth_moments.filter(|_| self.shares_moments && self.computer.is_none());
-        Ok(Control { command, applied, foil, disturbance, flow, reference, trig, moments })
+        Control { command, applied, foil, disturbance, flow, reference, trig, moments }
     }
 
     /// The foils' forcing at `t` in the current flap cycle (zero without foils).
@@ -118,12 +135,62 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
 
     /// The output sample at time `t` and loop state `x`.
     pub fn sample(&self, t: f64, x: &LoopState) -> Result<Sample, ControlError> {
-        let ev = self.control_only(t, x)?;
+        Ok(self.sample_given(t, x, self.control_only(t, x)?))
+    }
+
+    /// The output samples at times `ts` and loop states `xs`, handed to `observe` in order,
+    /// each with the bits of [`Self::sample`]: the law evaluates them in batches
+    /// ([`DepthLaw::commands`]). At the first sample where the loop fails, returns its index
+    /// and error, the samples before it observed.
+    pub fn samples(
+        &self,
+        ts: &[f64],
+        xs: &[LoopState],
+        mut observe: impl FnMut(&Sample),
+    ) -> Result<(), (usize, ControlError)> {
+        if self.computer.is_some() {
+            for (i, (&t, x)) in ts.iter().zip(xs).enumerate() {
+                observe(&self.sample(t, x).map_err(|e| (i, e))?);
+            }
+            return Ok(());
+        }
+        let mut scratch = LoopState::zeros();
+        for (chunk, (ts, xs)) in ts.chunks(SAMPLE_CHUNK).zip(xs.chunks(SAMPLE_CHUNK)).enumerate() {
+            let n = ts.len().min(xs.len());
+            if n == 0 {
+                break;
+            }
+            let mut trig = [(0.0, 1.0); SAMPLE_CHUNK];
+            let mut foil = [FoilForcing::default(); SAMPLE_CHUNK];
+            for i in 0..n {
+                trig[i] = diveplane_core::math::sin_cos(xs[i][3]);
+                foil[i] = self.foil_forcing(ts[i]);
+            }
+            let mut inputs = [self.law_input(ts[0], &xs[0], foil[0], trig[0], &mut scratch); SAMPLE_CHUNK];
+            for i in 1..n {
+                inputs[i] = self.law_input(ts[i], &xs[i], foil[i], trig[i], &mut scratch);
+            }
+            let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_CHUNK];
+            let failed = self.depth.commands(&inputs[..n], &mut commands).err();
+            for i in 0..n {
+                if let Some((k, e)) = failed.filter(|(k, _)| *k == i) {
+                    return Err((chunk * SAMPLE_CHUNK + k, e.into()));
+                }
+                let ev =
+                    self.control_given(ts[i], &xs[i], &mut scratch, commands[i], inputs[i].reference, foil[i], trig[i]);
+                observe(&self.sample_given(ts[i], &xs[i], ev));
+            }
+        }
+        Ok(())
+    }
+
+    /// The output sample at time `t` and loop state `x` from the loop's evaluation `ev` there.
+    fn sample_given(&self, t: f64, x: &LoopState, ev: Control) -> Sample {
         let (st, tip) = match &self.foils {
             Some(f) => (self.cycles.st, self.cycles.st.map(|s| f.tip_travel(s))),
             None => ([0.0; 2], [0.0; 2]),
         };
-        Ok(Sample {
+        Sample {
             t,
             z: x[0],
             w: x[1],
@@ -144,7 +211,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
             st,
             tip,
             theta_star: if self.foils.is_some() { self.setpoint.at(t) } else { 0.0 },
-        })
+        }
     }
 }
 

@@ -51,10 +51,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     where
         Self: Clone,
     {
-        self.run_sampled(stepper, initial, sampling, |sys, t, x| {
-            observe(&sys.sample(t, x)?);
-            Ok(())
-        })
+        self.run_sampled(stepper, initial, sampling, |sys, ts, xs| sys.samples(ts, xs, &mut observe))
     }
 
     /// [`Self::run`] giving only the plant state `(t, [z, w, q, theta])` at each output time:
@@ -70,8 +67,10 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
     where
         Self: Clone,
     {
-        self.run_sampled(stepper, initial, sampling, |_, t, x| {
-            observe(t, [x[0], x[1], x[2], x[3]]);
+        self.run_sampled(stepper, initial, sampling, |_, ts, xs| {
+            for (&t, x) in ts.iter().zip(xs) {
+                observe(t, [x[0], x[1], x[2], x[3]]);
+            }
             Ok(())
         })
     }
@@ -81,7 +80,7 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         stepper: St,
         initial: [f64; 4],
         sampling: Sampling,
-        mut at_sample: impl FnMut(&Self, f64, &LoopState) -> Result<(), ControlError>,
+        mut at_samples: impl FnMut(&Self, &[f64], &[LoopState]) -> Result<(), (usize, ControlError)>,
     ) -> LoopRun
     where
         Self: Clone,
@@ -93,9 +92,12 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
         let mut estimates_max = 0.0f64;
         let mut sys = self.clone();
         sys.reset_computer(initial);
-        let (sys, outcome) = integrate(sys, stepper, x0, sampling, |sys, t, x| {
-            estimates_max = estimates.iter().fold(estimates_max, |m, &i| m.max(x[i].abs()));
-            at_sample(sys, t, x)
+        let (sys, outcome) = integrate(sys, stepper, x0, sampling, |sys, ts, xs| {
+            let observed = at_samples(sys, ts, xs);
+            let seen = observed.as_ref().err().map_or(xs.len(), |(k, _)| k + 1);
+            estimates_max =
+                xs[..seen].iter().fold(estimates_max, |m, x| estimates.iter().fold(m, |m, &i| m.max(x[i].abs())));
+            observed
         });
         let rho_max = sys.cycles.log.iter().flat_map(|c| c.estimate).fold(0.0f64, |m, v| m.max(v.abs()));
         let (ticks, computer_max) = sys.computer.map_or((Vec::new(), 0.0), |c| (c.log, c.adapted_max));

@@ -463,34 +463,36 @@ impl DepthLaw for DorsalOnlyLaw {
     }
     /// [`SAMPLE_BATCH`] inputs at a time in one pass of [`Self::camber_lanes`] on `F64x4`,
     /// which gives each lane the bits of [`DepthLaw::command`]; a short last batch repeats its
-    /// last input. A batch where any lane fails is evaluated one input at a time, so that each
-    /// gets its own result.
+    /// last input, and a single input is evaluated alone. A batch where any lane fails is
+    /// evaluated one input at a time, so that each gets its own result.
     fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
         for (chunk, (batch, out)) in inputs.chunks(SAMPLE_BATCH).zip(out.chunks_mut(SAMPLE_BATCH)).enumerate() {
+            let alone = |(i, (input, out)): (usize, (&DepthInput, &mut DepthCommand))| {
+                *out = self.command(input, &mut [0.0]).map_err(|e| (chunk * SAMPLE_BATCH + i, e))?;
+                Ok(())
+            };
+            if batch.len() == 1 {
+                batch.iter().zip(out.iter_mut()).enumerate().try_for_each(alone)?;
+                continue;
+            }
             let input = |i: usize| &batch[i.min(batch.len() - 1)];
-            let lanes = |f: &dyn Fn(&DepthInput) -> f64| F64x4::from_fn(|i| f(input(i)));
-            let trig: [(f64, f64); SAMPLE_BATCH] = core::array::from_fn(|i| {
-                let x = input(i);
-                x.sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(x.x[3]))
-            });
+            let trig: [(f64, f64); SAMPLE_BATCH] =
+                core::array::from_fn(|i| input(i).sin_cos_theta.unwrap_or_else(|| crate::math::sin_cos(input(i).x[3])));
             let moments: [[f64; 4]; SAMPLE_BATCH] =
                 core::array::from_fn(|i| self.model.profile().moments(input(i).x[1], input(i).x[2]));
-            let x = core::array::from_fn(|j| lanes(&|input| input.x[j]));
-            let reference = core::array::from_fn(|j| lanes(&|input| input.reference[j]));
+            let x = core::array::from_fn(|j| F64x4::from_fn(|i| input(i).x[j]));
+            let reference = core::array::from_fn(|j| F64x4::from_fn(|i| input(i).reference[j]));
+            let integral = F64x4::from_fn(|i| input(i).aux[0]);
             let sin_cos = (F64x4::from_fn(|i| trig[i].0), F64x4::from_fn(|i| trig[i].1));
             let m = core::array::from_fn(|j| F64x4::from_fn(|i| moments[i][j]));
-            match self.camber_lanes(x, sin_cos, m, lanes(&|input| input.aux[0]), reference) {
+            match self.camber_lanes(x, sin_cos, m, integral, reference) {
                 Ok(law) => {
                     for (i, out) in out.iter_mut().take(batch.len()).enumerate() {
                         let (delta, z_a, s, b_star) = (law.delta, law.lie.xi[0], law.s, law.lie.b_star);
                         *out = depth_command(delta.lane(i), z_a.lane(i), s.lane(i), b_star.lane(i), moments[i]);
                     }
                 }
-                Err(_) => {
-                    for (i, (input, out)) in batch.iter().zip(out.iter_mut()).enumerate() {
-                        *out = self.command(input, &mut [0.0]).map_err(|e| (chunk * SAMPLE_BATCH + i, e))?;
-                    }
-                }
+                Err(_) => batch.iter().zip(out.iter_mut()).enumerate().try_for_each(alone)?,
             }
         }
         Ok(())

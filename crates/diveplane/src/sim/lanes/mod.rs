@@ -20,13 +20,14 @@
 mod control;
 
 use super::driver::Sampling;
+use super::driver::SAMPLE_CHUNK;
 use super::integrator::dopri5::{
     A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, B1, B3, B4, B5, B6, C2, C3, C4, C5, D1,
     D3, D4, D5, D6, D7, E1, E3, E4, E5, E6, E7,
 };
 use super::integrator::{StepStats, Tolerances};
 use super::Sample;
-use crate::control::{DorsalOnlyController, DorsalOutput, LawError, MAX_DIAGNOSTICS};
+use crate::control::{DepthCommand, DepthInput, DepthLaw, DorsalOnlyController, DorsalOutput, FoilForcing, LawError};
 use crate::disturbance::{Disturbance, Disturbances};
 use crate::scenario::{Integrator, Scenario};
 use crate::scenario::{SampleMetrics, Summary};
@@ -292,30 +293,18 @@ fn report_ended(progress: &mut dyn FnMut(usize), out: &[Option<Result<Summary, f
     }
 }
 
-/// The law, the wave and the command model in every lane, and the loop's rates.
-struct Eval<T> {
-    dx: States<T>,
-    delta: T,
-    s: T,
-    b_star: T,
-    z_a: T,
-    reference: [T; 4],
-    forcing: [Forcing<f64>; LANES],
-}
-
 impl Runner<'_> {
     /// The loop's right-hand side in every lane: lane `i` at time `t[i]` on run `run[i]`
     /// (`None`: an idle lane, evaluated on its state and ignored). `Err(i)`: lane `i`'s law
-    /// failed (b* too small). Without `rows`, the plant's rows are left at zero (a sample).
+    /// failed (b* too small).
     #[inline]
     fn rhs<T: LaneLaw>(
         &mut self,
         t: [f64; LANES],
         x: &States<T>,
         run: &[Option<usize>; LANES],
-        rows: bool,
-    ) -> Result<Eval<T>, usize> {
-        self.vector_evals += u64::from(rows);
+    ) -> Result<States<T>, usize> {
+        self.vector_evals += 1;
         let sh = self.shared;
         let lanes = T::COUNT;
         let law_profile = sh.law.model().profile();
@@ -350,28 +339,26 @@ impl Runner<'_> {
                 .unwrap_or(0)
         })?;
         let mut dx = [T::splat(0.0); N];
-        if rows {
-            // Each lane's own plant; an unlimited actuator applies the command.
-            let mut plant = [[0.0; 4]; LANES];
-            for (i, row) in plant.iter_mut().enumerate().take(lanes) {
-                let case = case_of(i);
-                let pi = p.map(|v| v.lane(i));
-                let f = forcing[i];
-                let extra = Forcing { heave: f.heave + 0.0, pitch: f.pitch + 0.0, zdot_fluid: f.zdot_fluid };
-                let pf = case.plant.camber_forcing(case.camber.clip(law.delta.lane(i)), extra);
-                let pm = if case.shares_moments { moments[i] } else { case.plant.profile().moments(pi[1], pi[2]) };
-                *row = case.plant.rhs_given_moments(pi, pf, (pi[1], pi[2]), pm, trig[i]);
-            }
-            for (k, d) in dx.iter_mut().enumerate().take(4) {
-                *d = T::from_fn(|i| plant[i][k]);
-            }
-            dx[4] = law.lie.xi[0] - r[0];
-            dx[5] = x[6];
-            dx[6] = x[7];
-            dx[7] = x[8];
-            dx[8] = T::from_fn(|i| command_rate[i]);
+        // Each lane's own plant; an unlimited actuator applies the command.
+        let mut plant = [[0.0; 4]; LANES];
+        for (i, row) in plant.iter_mut().enumerate().take(lanes) {
+            let case = case_of(i);
+            let pi = p.map(|v| v.lane(i));
+            let f = forcing[i];
+            let extra = Forcing { heave: f.heave + 0.0, pitch: f.pitch + 0.0, zdot_fluid: f.zdot_fluid };
+            let pf = case.plant.camber_forcing(case.camber.clip(law.delta.lane(i)), extra);
+            let pm = if case.shares_moments { moments[i] } else { case.plant.profile().moments(pi[1], pi[2]) };
+            *row = case.plant.rhs_given_moments(pi, pf, (pi[1], pi[2]), pm, trig[i]);
         }
-        Ok(Eval { dx, delta: law.delta, s: law.s, b_star: law.lie.b_star, z_a: law.lie.xi[0], reference: r, forcing })
+        for (k, d) in dx.iter_mut().enumerate().take(4) {
+            *d = T::from_fn(|i| plant[i][k]);
+        }
+        dx[4] = law.lie.xi[0] - r[0];
+        dx[5] = x[6];
+        dx[6] = x[7];
+        dx[7] = x[8];
+        dx[8] = T::from_fn(|i| command_rate[i]);
+        Ok(dx)
     }
 
     /// The rates at one stage; `Err((i, t))`: lane `i`'s law failed at its time `t`.
@@ -382,7 +369,7 @@ impl Runner<'_> {
         x: &States<T>,
         run: &[Option<usize>; LANES],
     ) -> Result<States<T>, (usize, f64)> {
-        self.rhs(t, x, run, true).map(|e| e.dx).map_err(|i| (i, t[i]))
+        self.rhs(t, x, run).map_err(|i| (i, t[i]))
     }
 
     /// One Dormand-Prince attempt in every lane from `(t, x, k1)` with step `hh` (per lane).
@@ -415,40 +402,64 @@ impl Runner<'_> {
         Ok(Attempt { x1, k7, dense: [r2, r3, r4, r5], err })
     }
 
-    /// The output sample of lane `i` at `(t, x)` into its run's metrics (the law evaluated
-    /// there, as `ClosedLoop::sample`).
-    fn sample(&mut self, run: usize, t: f64, x: &[f64; N], metrics: &mut SampleMetrics) -> Result<(), ()> {
-        let mut runs = [None; LANES];
-        runs[0] = Some(run);
-        let ev = self.rhs::<f64>([t; LANES], x, &runs, false).map_err(|_| ())?;
+    /// The output samples of `run` at times `ts` and states `xs`, into its metrics in order
+    /// (the law evaluated there four at a time, [`DepthLaw::commands`], with the bits of
+    /// `ClosedLoop::sample`). The metrics read no disturbance, so the wave is not evaluated.
+    /// `Err(k)`: the law failed at sample `k`.
+    fn samples(&self, run: usize, ts: &[f64], xs: &[[f64; N]], metrics: &mut SampleMetrics) -> Result<(), usize> {
+        let sh = self.shared;
         let case = &self.cases[run];
-        let applied = case.camber.clip(ev.delta);
-        let mut diagnostics = [0.0; MAX_DIAGNOSTICS];
-        diagnostics[..2].copy_from_slice(&[ev.s, ev.b_star]);
-        let f = ev.forcing[0];
-        metrics.push(&Sample {
-            t,
-            z: x[0],
-            w: x[1],
-            q: x[2],
-            theta: x[3],
-            z_a: ev.z_a,
-            y_r: ev.reference[0],
-            y_cmd: ev.reference[0],
-            delta: applied,
-            delta_cmd: ev.delta,
-            camber_at_limit: case.camber.at_limit(applied, ev.delta),
-            diagnostics,
-            f_d: f.heave,
-            m_d: f.pitch,
-            zdot_f: f.zdot_fluid,
-            f_p: 0.0,
-            m_p: 0.0,
-            st: [0.0; 2],
-            tip: [0.0; 2],
-            theta_star: 0.0,
-        });
-        Ok(())
+        let n = ts.len().min(xs.len()).min(SAMPLE_CHUNK);
+        let mut integral = [[0.0]; SAMPLE_CHUNK];
+        let mut reference = [[0.0; 4]; SAMPLE_CHUNK];
+        let mut trig = [(0.0, 1.0); SAMPLE_CHUNK];
+        for (i, x) in xs.iter().enumerate().take(n) {
+            integral[i] = [x[4]];
+            reference[i] = sh.command.model_reference(&[x[5], x[6], x[7], x[8]], sh.target, &mut [0.0; 4]);
+            trig[i] = diveplane_core::math::sin_cos(x[3]);
+        }
+        let input = |i: usize| DepthInput {
+            t: ts[i],
+            x: [xs[i][0], xs[i][1], xs[i][2], xs[i][3]],
+            aux: &integral[i],
+            reference: reference[i],
+            foil: FoilForcing::default(),
+            camber_max: case.camber.max(),
+            sin_cos_theta: Some(trig[i]),
+        };
+        let mut inputs = [input(0); SAMPLE_CHUNK];
+        for (i, slot) in inputs.iter_mut().enumerate().take(n).skip(1) {
+            *slot = input(i);
+        }
+        let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_CHUNK];
+        let failed = sh.law.commands(&inputs[..n], &mut commands).err().map(|(k, _)| k);
+        for (i, c) in commands.iter().enumerate().take(failed.unwrap_or(n)) {
+            let x = &xs[i];
+            let applied = case.camber.clip(c.delta);
+            metrics.push(&Sample {
+                t: ts[i],
+                z: x[0],
+                w: x[1],
+                q: x[2],
+                theta: x[3],
+                z_a: c.output,
+                y_r: reference[i][0],
+                y_cmd: reference[i][0],
+                delta: applied,
+                delta_cmd: c.delta,
+                camber_at_limit: case.camber.at_limit(applied, c.delta),
+                diagnostics: c.diagnostics,
+                f_d: 0.0,
+                m_d: 0.0,
+                zdot_f: 0.0,
+                f_p: 0.0,
+                m_p: 0.0,
+                st: [0.0; 2],
+                tip: [0.0; 2],
+                theta_star: 0.0,
+            });
+        }
+        failed.map_or(Ok(()), Err)
     }
 
     /// Whether a state left the loop's range (not finite, past the pitch limit or breached).
@@ -469,9 +480,9 @@ impl Runner<'_> {
         let mut stats = StepStats::default();
         let n = sh.sampling.count();
         let mut metrics = SampleMetrics::new(sh.target, sh.sampling.time(n.saturating_sub(1)));
-        let f = self.rhs::<f64>([0.0; LANES], &x, &runs, true).map_err(|_| 0.0)?.dx;
+        let f = self.rhs::<f64>([0.0; LANES], &x, &runs).map_err(|_| 0.0)?;
         stats.rhs_evals += 1;
-        self.sample(run, 0.0, &x, &mut metrics).map_err(|_| 0.0)?;
+        self.samples(run, &[0.0], &[x], &mut metrics).map_err(|_| 0.0)?;
         // Hairer's hinit, as `integrator::initial_step` with expo 1/5.
         let tol = &sh.tol;
         let zero = [0.0; N];
@@ -479,7 +490,7 @@ impl Runner<'_> {
         let d1 = error_norm(tol, 0, &x, &x, &f);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let y: [f64; N] = core::array::from_fn(|i| x[i] + f[i] * h0);
-        let f1 = self.rhs::<f64>([h0; LANES], &y, &runs, true).map_err(|_| h0)?.dx;
+        let f1 = self.rhs::<f64>([h0; LANES], &y, &runs).map_err(|_| h0)?;
         stats.rhs_evals += 1;
         let d2 = error_norm(tol, 0, &x, &x, &core::array::from_fn(|i| f1[i] - f[i])) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
@@ -494,22 +505,28 @@ impl Runner<'_> {
         let run = l.run.unwrap_or(0);
         let n = sh.sampling.count();
         let h = l.t - t0;
+        let mut ts = [0.0; SAMPLE_CHUNK];
+        let mut xs = [[0.0; N]; SAMPLE_CHUNK];
         while l.next_sample < n && sh.sampling.time(l.next_sample) < l.t {
-            let ts = sh.sampling.time(l.next_sample);
-            let xs = if h == 0.0 {
-                l.x
-            } else {
-                let th = (ts - t0) / h;
-                let th1 = 1.0 - th;
-                let [r2, r3, r4, r5] = dense;
-                core::array::from_fn(|i| x0[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th)
-            };
-            self.sample(run, ts, &xs, &mut l.metrics).map_err(|_| ts)?;
-            l.next_sample += 1;
+            let mut k = 0;
+            while k < SAMPLE_CHUNK && l.next_sample + k < n && sh.sampling.time(l.next_sample + k) < l.t {
+                ts[k] = sh.sampling.time(l.next_sample + k);
+                xs[k] = if h == 0.0 {
+                    l.x
+                } else {
+                    let th = (ts[k] - t0) / h;
+                    let th1 = 1.0 - th;
+                    let [r2, r3, r4, r5] = dense;
+                    core::array::from_fn(|i| x0[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th)
+                };
+                k += 1;
+            }
+            self.samples(run, &ts[..k], &xs[..k], &mut l.metrics).map_err(|i| ts[i])?;
+            l.next_sample += k;
         }
         if l.next_sample < n && sh.sampling.time(l.next_sample) == l.t {
             let x = l.x;
-            self.sample(run, l.t, &x, &mut l.metrics).map_err(|_| l.t)?;
+            self.samples(run, &[l.t], &[x], &mut l.metrics).map_err(|_| l.t)?;
             l.next_sample += 1;
         }
         Ok(l.t >= sh.sampling.t_end)

@@ -53,8 +53,9 @@ impl Runner<'_> {
                 run[i] = l.run;
             }
             if let Some(i) = stuck {
-                let Some((k, l)) = lanes[i].take() else { continue };
-                out[k] = Some(Err(l.t));
+                let Some((k, mut l)) = lanes[i].take() else { continue };
+                let at = l.t;
+                out[k] = Some(Err(self.failure(&mut l, at)));
                 refill(self, &mut lanes[i], &mut out);
                 continue;
             }
@@ -67,8 +68,8 @@ impl Runner<'_> {
             let a = match self.attempt(t, (hh, t1), &x, &k1, &run) {
                 Ok(a) => a,
                 Err((i, at)) => {
-                    if let Some((k, _)) = lanes[i].take() {
-                        out[k] = Some(Err(at));
+                    if let Some((k, mut l)) = lanes[i].take() {
+                        out[k] = Some(Err(self.failure(&mut l, at)));
                     }
                     refill(self, &mut lanes[i], &mut out);
                     continue;
@@ -95,7 +96,7 @@ impl Runner<'_> {
                 let (t0, x0) = (l.t, lane(&x));
                 (l.t, l.x, l.f) = (t1[i], lane(&a.x1), lane(&a.k7));
                 let ended = if self.diverged(l.run.unwrap_or(0), &l.x) {
-                    Some(Err(l.t))
+                    Some(Err(self.failure(l, t1[i])))
                 } else {
                     let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
                     match self.after_step(l, (t0, x0), &dense) {
@@ -138,8 +139,8 @@ impl Runner<'_> {
             let steps = lanes.iter().flatten().map(|l| l.stats.accepted + l.stats.rejected).max().unwrap_or(0);
             if h < tol.h_min || (!rejected_here && steps >= STEP_BUDGET) {
                 for (k, l) in lanes.iter_mut().enumerate() {
-                    if l.take().is_some() {
-                        out[k] = Some(Err(t));
+                    if let Some(mut l) = l.take() {
+                        out[k] = Some(Err(self.failure(&mut l, t)));
                     }
                 }
                 break;
@@ -156,8 +157,9 @@ impl Runner<'_> {
                 Ok(a) => a,
                 Err((i, at)) => {
                     let i = if lanes[i].is_some() { i } else { donor };
-                    lanes[i] = None;
-                    out[i] = Some(Err(at));
+                    if let Some(mut l) = lanes[i].take() {
+                        out[i] = Some(Err(self.failure(&mut l, at)));
+                    }
                     continue;
                 }
             };
@@ -181,7 +183,7 @@ impl Runner<'_> {
                     let x0 = lane(&x);
                     (l.t, l.x, l.f) = (t1, lane(&a.x1), lane(&a.k7));
                     if self.diverged(l.run.unwrap_or(0), &l.x) {
-                        out[i] = Some(Err(l.t));
+                        out[i] = Some(Err(self.failure(&mut l, t1)));
                         continue;
                     }
                     let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];

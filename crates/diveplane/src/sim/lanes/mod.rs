@@ -3,7 +3,8 @@
 //! water), the Eq. (56) law with its integral state, and the fourth-order command model. The
 //! law's closed form (one nominal model for every run) and the stepper's stage sums are
 //! evaluated for four states in one pass; sine and cosine, the breadth moments, the wave, the
-//! command model and each run's own plant rows stay scalar, per lane.
+//! command model and each run's own plant rows stay scalar, per lane. A run's output samples
+//! wait until it has four, across steps, and the law evaluates them together.
 //!
 //! Two ways to step four lanes with Dormand-Prince 5(4) (the stepper of
 //! [`super::DormandPrince`], to the bit):
@@ -20,7 +21,6 @@
 mod control;
 
 use super::driver::Sampling;
-use super::driver::SAMPLE_CHUNK;
 use super::integrator::dopri5::{
     A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, B1, B3, B4, B5, B6, C2, C3, C4, C5, D1,
     D3, D4, D5, D6, D7, E1, E3, E4, E5, E6, E7,
@@ -32,6 +32,7 @@ use crate::disturbance::{Disturbance, Disturbances};
 use crate::scenario::{Integrator, Scenario};
 use crate::scenario::{SampleMetrics, Summary};
 use crate::vehicle::{CamberActuator, Forcing, PlantModel};
+use diveplane_core::law::SAMPLE_BATCH;
 use diveplane_core::laws::command::ReferenceCommand;
 use diveplane_core::laws::dorsal_only::DorsalOnlyLaw;
 use diveplane_core::math::lanes::{F64x4, Lanes, LANES};
@@ -273,8 +274,18 @@ struct Lane {
     f: [f64; N],
     rejected_here: bool,
     next_sample: usize,
+    /// Samples interpolated but not yet evaluated: the law takes them four at a time, across
+    /// steps (a wave run's step holds one or two).
+    pending: Pending,
     stats: StepStats,
     metrics: SampleMetrics,
+}
+
+#[derive(Clone, Copy)]
+struct Pending {
+    ts: [f64; SAMPLE_BATCH],
+    xs: [[f64; N]; SAMPLE_BATCH],
+    len: usize,
 }
 
 struct Runner<'a> {
@@ -402,17 +413,21 @@ impl Runner<'_> {
         Ok(Attempt { x1, k7, dense: [r2, r3, r4, r5], err })
     }
 
-    /// The output samples of `run` at times `ts` and states `xs`, into its metrics in order
-    /// (the law evaluated there four at a time, [`DepthLaw::commands`], with the bits of
-    /// `ClosedLoop::sample`). The metrics read no disturbance, so the wave is not evaluated.
-    /// `Err(k)`: the law failed at sample `k`.
+    /// The output samples of `run` at times `ts` and states `xs` (at most [`SAMPLE_BATCH`]),
+    /// into its metrics in order: the law evaluates them in one pass
+    /// ([`DepthLaw::commands`]), with the bits of `ClosedLoop::sample`. The metrics read no
+    /// disturbance, so the wave is not evaluated. `Err(k)`: the law failed at sample `k`.
     fn samples(&self, run: usize, ts: &[f64], xs: &[[f64; N]], metrics: &mut SampleMetrics) -> Result<(), usize> {
         let sh = self.shared;
         let case = &self.cases[run];
-        let n = ts.len().min(xs.len()).min(SAMPLE_CHUNK);
-        let mut integral = [[0.0]; SAMPLE_CHUNK];
-        let mut reference = [[0.0; 4]; SAMPLE_CHUNK];
-        let mut trig = [(0.0, 1.0); SAMPLE_CHUNK];
+        debug_assert!(ts.len() <= SAMPLE_BATCH && ts.len() == xs.len());
+        let n = ts.len().min(xs.len()).min(SAMPLE_BATCH);
+        if n == 0 {
+            return Ok(());
+        }
+        let mut integral = [[0.0]; SAMPLE_BATCH];
+        let mut reference = [[0.0; 4]; SAMPLE_BATCH];
+        let mut trig = [(0.0, 1.0); SAMPLE_BATCH];
         for (i, x) in xs.iter().enumerate().take(n) {
             integral[i] = [x[4]];
             reference[i] = sh.command.model_reference(&[x[5], x[6], x[7], x[8]], sh.target, &mut [0.0; 4]);
@@ -427,11 +442,11 @@ impl Runner<'_> {
             camber_max: case.camber.max(),
             sin_cos_theta: Some(trig[i]),
         };
-        let mut inputs = [input(0); SAMPLE_CHUNK];
+        let mut inputs = [input(0); SAMPLE_BATCH];
         for (i, slot) in inputs.iter_mut().enumerate().take(n).skip(1) {
             *slot = input(i);
         }
-        let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_CHUNK];
+        let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_BATCH];
         let failed = sh.law.commands(&inputs[..n], &mut commands).err().map(|(k, _)| k);
         for (i, c) in commands.iter().enumerate().take(failed.unwrap_or(n)) {
             let x = &xs[i];
@@ -495,41 +510,63 @@ impl Runner<'_> {
         let d2 = error_norm(tol, 0, &x, &x, &core::array::from_fn(|i| f1[i] - f[i])) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         let h = (100.0 * h0).min(h1).min(tol.h_max);
-        Ok(Lane { run: Some(run), t: 0.0, h, x, f, rejected_here: false, next_sample: 1, stats, metrics })
+        let pending = Pending { ts: [0.0; SAMPLE_BATCH], xs: [[0.0; N]; SAMPLE_BATCH], len: 0 };
+        Ok(Lane { run: Some(run), t: 0.0, h, x, f, rejected_here: false, next_sample: 1, pending, stats, metrics })
     }
 
     /// The samples of lane `l`'s accepted step from `(t0, x0)` to its current state, and
     /// whether the run has ended. `Err`: the law failed at a sample.
-    fn after_step(&mut self, l: &mut Lane, (t0, x0): (f64, [f64; N]), dense: &[[f64; N]; 4]) -> Result<bool, f64> {
+    fn after_step(&self, l: &mut Lane, (t0, x0): (f64, [f64; N]), dense: &[[f64; N]; 4]) -> Result<bool, f64> {
         let sh = self.shared;
-        let run = l.run.unwrap_or(0);
         let n = sh.sampling.count();
         let h = l.t - t0;
-        let mut ts = [0.0; SAMPLE_CHUNK];
-        let mut xs = [[0.0; N]; SAMPLE_CHUNK];
         while l.next_sample < n && sh.sampling.time(l.next_sample) < l.t {
-            let mut k = 0;
-            while k < SAMPLE_CHUNK && l.next_sample + k < n && sh.sampling.time(l.next_sample + k) < l.t {
-                ts[k] = sh.sampling.time(l.next_sample + k);
-                xs[k] = if h == 0.0 {
-                    l.x
-                } else {
-                    let th = (ts[k] - t0) / h;
-                    let th1 = 1.0 - th;
-                    let [r2, r3, r4, r5] = dense;
-                    core::array::from_fn(|i| x0[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th)
-                };
-                k += 1;
-            }
-            self.samples(run, &ts[..k], &xs[..k], &mut l.metrics).map_err(|i| ts[i])?;
-            l.next_sample += k;
-        }
-        if l.next_sample < n && sh.sampling.time(l.next_sample) == l.t {
-            let x = l.x;
-            self.samples(run, &[l.t], &[x], &mut l.metrics).map_err(|_| l.t)?;
+            let ts = sh.sampling.time(l.next_sample);
+            let xs = if h == 0.0 {
+                l.x
+            } else {
+                let th = (ts - t0) / h;
+                let th1 = 1.0 - th;
+                let [r2, r3, r4, r5] = dense;
+                core::array::from_fn(|i| x0[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * th1) * th) * th1) * th)
+            };
+            self.queue(l, ts, xs)?;
             l.next_sample += 1;
         }
-        Ok(l.t >= sh.sampling.t_end)
+        if l.next_sample < n && sh.sampling.time(l.next_sample) == l.t {
+            self.queue(l, l.t, l.x)?;
+            l.next_sample += 1;
+        }
+        let ended = l.t >= sh.sampling.t_end;
+        if ended {
+            self.flush(l)?;
+        }
+        Ok(ended)
+    }
+
+    /// Adds a sample to lane `l`'s pending ones, evaluating them once there are four.
+    fn queue(&self, l: &mut Lane, t: f64, x: [f64; N]) -> Result<(), f64> {
+        let p = &mut l.pending;
+        (p.ts[p.len], p.xs[p.len]) = (t, x);
+        p.len += 1;
+        if p.len == SAMPLE_BATCH {
+            self.flush(l)?;
+        }
+        Ok(())
+    }
+
+    /// Evaluates lane `l`'s pending samples into its metrics. `Err`: the time of the one at
+    /// which the law failed.
+    fn flush(&self, l: &mut Lane) -> Result<(), f64> {
+        let p = l.pending;
+        l.pending.len = 0;
+        self.samples(l.run.unwrap_or(0), &p.ts[..p.len], &p.xs[..p.len], &mut l.metrics).map_err(|k| p.ts[k])
+    }
+
+    /// The time at which lane `l`'s run fails when it fails at `at`: that of a pending sample
+    /// whose law fails, which the scalar driver evaluated before it went on.
+    fn failure(&self, l: &mut Lane, at: f64) -> f64 {
+        self.flush(l).err().unwrap_or(at)
     }
 
     fn summary(&self, l: &Lane) -> Summary {

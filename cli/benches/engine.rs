@@ -1,11 +1,11 @@
 //! Criterion benchmarks of the hot path: one right-hand-side evaluation, one
-//! controller evaluation, a whole fig3_nominal run (RK4 and Dormand-Prince; with every
+//! controller evaluation (and four, alone and batched as output samples are), a whole fig3_nominal run (RK4 and Dormand-Prince; with every
 //! output, metrics only, and the state only), a Section C wave run for its metrics (the
 //! sweeps' run; Dormand-Prince and DOP853, with and without kinks located), and the
 //! bench_1000 sweep (2,000 runs). Run with `cargo bench`; compare ratios within one run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use diveplane::control::DorsalOnlyController;
+use diveplane::control::{DepthCommand, DepthInput, DepthLaw, DorsalOnlyController};
 use diveplane::scenario::{Integrator, Scenario};
 use diveplane::sim::{LoopState, OdeSystem, Tolerances};
 use diveplane::vehicle::Forcing;
@@ -27,6 +27,25 @@ fn hot_path(c: &mut Criterion) {
     });
     let r = l.command().reference(5.0);
     c.bench_function("controller_eq56", |b| b.iter(|| controller.camber(black_box(&x), 0.01, &r)));
+    // Four output samples' commands: one at a time, and in one pass of the F64x4 lanes.
+    let inputs: Vec<DepthInput> = (0..4)
+        .map(|i| DepthInput {
+            t: 5.0 + 0.01 * i as f64,
+            x: [x[0], x[1] + 0.001 * i as f64, x[2], x[3]],
+            aux: &[0.01],
+            reference: r,
+            foil: Default::default(),
+            camber_max: f64::INFINITY,
+            sin_cos_theta: None,
+        })
+        .collect();
+    let mut out = [DepthCommand::new(0.0, 0.0); 4];
+    c.bench_function("controller_eq56_4_alone", |b| {
+        b.iter(|| {
+            inputs.iter().map(|i| controller.command(black_box(i), &mut [0.0]).map(|c| c.delta)).sum::<Result<f64, _>>()
+        })
+    });
+    c.bench_function("controller_eq56_4_batched", |b| b.iter(|| controller.commands(black_box(&inputs), &mut out)));
     // Plant (4), the integral of Eq. (52), and the command model (4); the rest is padding.
     let mut xl = LoopState::zeros();
     xl.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);

@@ -471,6 +471,15 @@ impl Scenario {
             l = l.with_governor(g).map_err(|e| control_error(path, "command.governor", e))?;
         }
         let mut s = self.clone();
+        // The file's Eq. (13) law, if replaced, takes its B_21 warning with it; the new one
+        // brings its own.
+        let b21 = |l: &ScenarioLoop| {
+            l.depth_law().downcast_ref::<crate::control::AdaptiveSliding>().and_then(laws::b21_warning)
+        };
+        if let Some(old) = b21(&self.closed_loop) {
+            s.warnings.retain(|w| *w != old);
+        }
+        s.warnings.extend(b21(&l).filter(|new| !s.warnings.contains(new)));
         s.closed_loop = l;
         Ok(s)
     }

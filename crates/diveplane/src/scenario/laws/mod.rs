@@ -295,6 +295,21 @@ mod tests {
         }
     }
 
+    /// A law plugged in from outside (`Scenario::with_laws`) replaces the file's Eq. (13) law,
+    /// and that law's B_21 warning goes with it; plugging the same law back brings it back.
+    #[test]
+    fn a_replaced_law_takes_its_b21_warning_with_it() {
+        let b21_warnings = |s: &Scenario| s.warnings.iter().filter(|w| w.contains("set_for_b21")).count();
+        let s = load("eq13.toml", &[("controller.depth.set_for_b21", "0.22265")]).unwrap();
+        assert_eq!(b21_warnings(&s), 1, "{:?}", s.warnings);
+        let other = load("pid.toml", &[]).unwrap().closed_loop.depth_law().clone();
+        let replaced = s.with_laws(Some(other), None).unwrap();
+        assert_eq!(b21_warnings(&replaced), 0, "{:?}", replaced.warnings);
+        let back = replaced.with_laws(Some(s.closed_loop.depth_law().clone()), None).unwrap();
+        assert_eq!(b21_warnings(&back), 1, "{:?}", back.warnings);
+        assert_eq!(b21_warnings(&s.with_laws(None, None).unwrap()), 1);
+    }
+
     /// A PID bandwidth of 1e20 rad/s once hung in nalgebra's uncapped Schur iteration
     /// (`pid::tuned_feedback`): it is refused at load with its key, in scientific notation,
     /// with the reason for the bound.

@@ -427,13 +427,16 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
         if path.exists() {
             // A part is kept only if it is this sweep's, this batch's and intact; any other
             // is run again, so no mix of files can give a missing or duplicated id.
-            match store::read_table_of(&path, &layout, &fp)
-                .map_err(|e| e.to_string())
-                .and_then(|rows| same_ids(&rows, batch).map_err(|p| format!("{}: {p}", path.display())))
-            {
-                Ok(()) => {
+            match store::read_table_of(&path, &layout, &fp).map_err(|e| e.to_string()).and_then(|rows| {
+                same_ids(&rows, batch)
+                    .map(|()| rows.iter().filter(|row| row.status != Status::Ok).count())
+                    .map_err(|p| format!("{}: {p}", path.display()))
+            }) {
+                Ok(failures) => {
                     done += batch.len();
                     kept += batch.len();
+                    // A kept part's failures count as the ones run now do.
+                    failed.fetch_add(failures, Ordering::Relaxed);
                     finished.fetch_add(batch.len(), Ordering::Relaxed);
                     report(finished.load(Ordering::Relaxed));
                     continue;
@@ -470,6 +473,9 @@ pub fn run_counted(sweep_path: &Path, opts: &SweepOptions) -> Result<(SweepSumma
                 })
                 .collect()
         });
+        // Again once the batch's failures are all counted (a group adds its own as it ends,
+        // after its runs were reported).
+        report(finished.load(Ordering::Relaxed));
         store::write_table(&path, &layout, &rows, &fp)?;
         written += 1;
         done += batch.len();

@@ -42,10 +42,18 @@ fn hot_path(c: &mut Criterion) {
     let mut out = [DepthCommand::new(0.0, 0.0); 4];
     c.bench_function("controller_eq56_4_alone", |b| {
         b.iter(|| {
-            inputs.iter().map(|i| controller.command(black_box(i), &mut [0.0]).map(|c| c.delta)).sum::<Result<f64, _>>()
+            for (input, out) in black_box(&inputs).iter().zip(out.iter_mut()) {
+                *out = controller.command(input, &mut [0.0]).expect("b* clear of zero");
+            }
+            black_box(&mut out);
         })
     });
-    c.bench_function("controller_eq56_4_batched", |b| b.iter(|| controller.commands(black_box(&inputs), &mut out)));
+    c.bench_function("controller_eq56_4_batched", |b| {
+        b.iter(|| {
+            controller.commands(black_box(&inputs), &mut out).expect("b* clear of zero");
+            black_box(&mut out);
+        })
+    });
     // Plant (4), the integral of Eq. (52), and the command model (4); the rest is padding.
     let mut xl = LoopState::zeros();
     xl.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);

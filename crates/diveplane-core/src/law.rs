@@ -143,8 +143,9 @@ impl DepthCommand {
 /// the width of [`crate::math::lanes::F64x4`].
 pub const SAMPLE_BATCH: usize = 4;
 
-/// The most states of its own a law may have for [`DepthLaw::commands`]' default (the
-/// simulator's loop holds 16 states in all, 4 of them the plant's).
+/// The most states of its own a law may have for [`DepthLaw::commands`]' default, which hands
+/// [`DepthLaw::command`] a scratch of this many rates (the simulator's loop holds 16 states:
+/// the plant's 4, the command model's 4 and at most 8 of the law's).
 pub const MAX_AUX: usize = 12;
 
 /// A continuous depth law on the dorsal camber.
@@ -178,6 +179,7 @@ pub trait DepthLaw {
     /// [`DepthLaw::command`] once per input; a law whose closed form runs in SIMD lanes
     /// ([`crate::math::lanes`]) evaluates [`SAMPLE_BATCH`] at a time.
     fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        debug_assert!(out.len() >= inputs.len() && inputs.iter().all(|i| i.aux.len() <= MAX_AUX));
         let mut rates = [0.0; MAX_AUX];
         for (i, (input, out)) in inputs.iter().zip(out).enumerate() {
             *out = self.command(input, &mut rates[..input.aux.len().min(MAX_AUX)]).map_err(|e| (i, e))?;

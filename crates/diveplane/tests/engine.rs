@@ -297,3 +297,53 @@ fn streamed_metrics_and_state_runs_match_the_full_run() {
         }
     }
 }
+
+/// Output samples go to the law in batches (`DepthLaw::commands`): a law that fails at one
+/// sample, mid-batch, stops the run at that sample's time, and every sample before it is kept,
+/// with the bits of the same run's samples when the law does not fail.
+#[test]
+fn a_law_that_fails_at_a_sample_stops_the_run_there() {
+    use diveplane::control::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
+    use diveplane::sim::{ClosedLoop, DormandPrince, Sampling, Tolerances};
+    /// The Eq. (56) law of fig3, failing at every output time from `from` on (the sample
+    /// grid's own times; the stepper's stage times miss them).
+    #[derive(Clone, Debug)]
+    struct FailsOnTheGrid(diveplane::scenario::ScenarioDepthLaw, f64);
+    impl DepthLaw for FailsOnTheGrid {
+        fn name(&self) -> &'static str {
+            self.0.name()
+        }
+        fn aux_names(&self) -> &'static [&'static str] {
+            self.0.aux_names()
+        }
+        fn diagnostics(&self) -> &'static [Diagnostic] {
+            self.0.diagnostics()
+        }
+        fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
+            let on_grid = (input.t / 0.01).round() * 0.01 == input.t;
+            if input.t >= self.1 && on_grid {
+                return Err(LawError::BStarTooSmall { b_star: 0.0, threshold: 1.0 });
+            }
+            self.0.command(input, aux_rates)
+        }
+    }
+    let s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
+    let l = s.closed_loop.clone();
+    let sampling = Sampling { t_end: 3.0, dt: 0.01 };
+    let stepper = || DormandPrince::new(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() });
+    let whole = ClosedLoop::new(l.plant().clone(), FailsOnTheGrid(l.depth_law().clone(), f64::INFINITY), *l.command())
+        .unwrap()
+        .run(stepper(), [0.0; 4], sampling);
+    assert!(whole.outcome.is_ok(), "{:?}", whole.outcome);
+    // Sample 103 sits inside a batch, not at its start.
+    let from = 1.03;
+    let failing = ClosedLoop::new(l.plant().clone(), FailsOnTheGrid(l.depth_law().clone(), from), *l.command())
+        .unwrap()
+        .run(stepper(), [0.0; 4], sampling);
+    let err = failing.outcome.expect_err("fails at a sample");
+    assert_eq!(err.time(), Some(from), "{err}");
+    assert_eq!(failing.samples.len(), 103);
+    for (got, want) in failing.samples.iter().zip(&whole.samples) {
+        assert_eq!((got.t.to_bits(), got.delta.to_bits(), got.z.to_bits()), (want.t.to_bits(), want.delta.to_bits(), want.z.to_bits()));
+    }
+}

@@ -466,6 +466,7 @@ impl DepthLaw for DorsalOnlyLaw {
     /// last input, and a single input is evaluated alone. A batch where any lane fails is
     /// evaluated one input at a time, so that each gets its own result.
     fn commands(&self, inputs: &[DepthInput], out: &mut [DepthCommand]) -> Result<(), (usize, LawError)> {
+        debug_assert!(out.len() >= inputs.len());
         for (chunk, (batch, out)) in inputs.chunks(SAMPLE_BATCH).zip(out.chunks_mut(SAMPLE_BATCH)).enumerate() {
             let alone = |(i, (input, out)): (usize, (&DepthInput, &mut DepthCommand))| {
                 *out = self.command(input, &mut [0.0]).map_err(|e| (chunk * SAMPLE_BATCH + i, e))?;

@@ -171,7 +171,8 @@ impl<D: DepthLaw, P: PitchLaw, W: Disturbance> ClosedLoop<D, P, W> {
                 inputs[i] = self.law_input(ts[i], &xs[i], foil[i], trig[i], &mut scratch);
             }
             let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_CHUNK];
-            let failed = self.depth.commands(&inputs[..n], &mut commands).err();
+            // (A law that names an index past the batch fails at its last sample.)
+            let failed = self.depth.commands(&inputs[..n], &mut commands).err().map(|(k, e)| (k.min(n - 1), e));
             for i in 0..n {
                 if let Some((k, e)) = failed.filter(|(k, _)| *k == i) {
                     return Err((chunk * SAMPLE_CHUNK + k, e.into()));

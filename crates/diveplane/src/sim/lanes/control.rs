@@ -187,7 +187,10 @@ impl Runner<'_> {
                         continue;
                     }
                     let dense = [lane(&a.dense[0]), lane(&a.dense[1]), lane(&a.dense[2]), lane(&a.dense[3])];
-                    match self.after_step(&mut l, (t, x0), &dense) {
+                    // In lockstep a run's samples are evaluated at once: a run whose sample
+                    // fails must leave the group before the next shared step.
+                    match self.after_step(&mut l, (t, x0), &dense).and_then(|ended| self.flush(&mut l).map(|()| ended))
+                    {
                         Ok(false) => lanes[i] = Some(l),
                         Ok(true) => out[i] = Some(Ok(self.summary(&l))),
                         Err(ts) => out[i] = Some(Err(ts)),

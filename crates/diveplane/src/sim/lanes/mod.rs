@@ -447,7 +447,7 @@ impl Runner<'_> {
             *slot = input(i);
         }
         let mut commands = [DepthCommand::new(0.0, 0.0); SAMPLE_BATCH];
-        let failed = sh.law.commands(&inputs[..n], &mut commands).err().map(|(k, _)| k);
+        let failed = sh.law.commands(&inputs[..n], &mut commands).err().map(|(k, _)| k.min(n - 1));
         for (i, c) in commands.iter().enumerate().take(failed.unwrap_or(n)) {
             let x = &xs[i];
             let applied = case.camber.clip(c.delta);

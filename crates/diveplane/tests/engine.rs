@@ -344,6 +344,9 @@ fn a_law_that_fails_at_a_sample_stops_the_run_there() {
     assert_eq!(err.time(), Some(from), "{err}");
     assert_eq!(failing.samples.len(), 103);
     for (got, want) in failing.samples.iter().zip(&whole.samples) {
-        assert_eq!((got.t.to_bits(), got.delta.to_bits(), got.z.to_bits()), (want.t.to_bits(), want.delta.to_bits(), want.z.to_bits()));
+        assert_eq!(
+            (got.t.to_bits(), got.delta.to_bits(), got.z.to_bits()),
+            (want.t.to_bits(), want.delta.to_bits(), want.z.to_bits())
+        );
     }
 }

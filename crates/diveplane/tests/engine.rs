@@ -188,39 +188,63 @@ fn the_eq13_switching_functions_are_its_boundary_layers_corners() {
     assert!((g[0] - (s_law + phi)).abs() < 1e-15 && (g[1] - (s_law - phi)).abs() < 1e-15, "{g:?}, S = {s_law}");
 }
 
+/// A scenario's law behind a wrapper that says nothing of its breadth profile (so the plant
+/// evaluates its own moments) and, from `fail_from` (s) on, fails at every time on the output
+/// grid of interval `dt` (s), which the stepper's stage times miss.
+#[derive(Clone, Debug)]
+struct Forwarding {
+    law: diveplane::scenario::ScenarioDepthLaw,
+    fail_from: f64,
+    dt: f64,
+}
+
+impl Forwarding {
+    fn silent(law: diveplane::scenario::ScenarioDepthLaw) -> Self {
+        Self { law, fail_from: f64::INFINITY, dt: 1.0 }
+    }
+    fn failing_from(law: diveplane::scenario::ScenarioDepthLaw, fail_from: f64, dt: f64) -> Self {
+        Self { law, fail_from, dt }
+    }
+}
+
+impl diveplane::control::DepthLaw for Forwarding {
+    fn name(&self) -> &'static str {
+        self.law.name()
+    }
+    fn aux_names(&self) -> &'static [&'static str] {
+        self.law.aux_names()
+    }
+    fn diagnostics(&self) -> &'static [diveplane::control::Diagnostic] {
+        self.law.diagnostics()
+    }
+    fn command(
+        &self,
+        input: &diveplane::control::DepthInput,
+        aux_rates: &mut [f64],
+    ) -> Result<diveplane::control::DepthCommand, diveplane::control::LawError> {
+        let on_grid = (input.t / self.dt).round() * self.dt == input.t;
+        if input.t >= self.fail_from && on_grid {
+            return Err(diveplane::control::LawError::BStarTooSmall { b_star: 0.0, threshold: 1.0 });
+        }
+        self.law.command(input, aux_rates)
+    }
+}
+
 /// The plant reuses the Eq. (56) law's breadth moments only when the law's profile is its
 /// own, and the loop's derivative has the same bits as when the plant evaluates them itself
 /// (a wrapper of the same law that does not name its profile), and the same values on a
 /// plant whose table differs (three stations, the same breadth).
 #[test]
 fn the_plant_reuses_the_laws_breadth_moments_only_on_its_own_profile() {
-    use diveplane::control::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
     use diveplane::sim::{ClosedLoop, LoopState, OdeSystem};
     use diveplane::vehicle::{VehicleModel, VehicleParams};
-    /// The same law, silent about its profile.
-    #[derive(Clone, Debug)]
-    struct Silent(diveplane::scenario::ScenarioDepthLaw);
-    impl DepthLaw for Silent {
-        fn name(&self) -> &'static str {
-            self.0.name()
-        }
-        fn aux_names(&self) -> &'static [&'static str] {
-            self.0.aux_names()
-        }
-        fn diagnostics(&self) -> &'static [Diagnostic] {
-            self.0.diagnostics()
-        }
-        fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
-            self.0.command(input, aux_rates)
-        }
-    }
     let s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
     let l = s.closed_loop.clone();
     assert!(l.shares_breadth_moments());
     let mut x = LoopState::zeros();
     x.as_mut_slice()[..9].copy_from_slice(&[0.3, 0.02, -0.004, -0.02, 0.01, 0.32, 0.05, 0.0, -0.01]);
     let shared = l.rhs(5.0, &x).unwrap();
-    let silent = ClosedLoop::new(l.plant().clone(), Silent(l.depth_law().clone()), *l.command()).unwrap();
+    let silent = ClosedLoop::new(l.plant().clone(), Forwarding::silent(l.depth_law().clone()), *l.command()).unwrap();
     assert!(!silent.shares_breadth_moments());
     let own = silent.rhs(5.0, &x).unwrap();
     assert_eq!(shared.map(f64::to_bits), own.map(f64::to_bits));
@@ -303,43 +327,28 @@ fn streamed_metrics_and_state_runs_match_the_full_run() {
 /// with the bits of the same run's samples when the law does not fail.
 #[test]
 fn a_law_that_fails_at_a_sample_stops_the_run_there() {
-    use diveplane::control::{DepthCommand, DepthInput, DepthLaw, Diagnostic, LawError};
     use diveplane::sim::{ClosedLoop, DormandPrince, Sampling, Tolerances};
-    /// The Eq. (56) law of fig3, failing at every output time from `from` on (the sample
-    /// grid's own times; the stepper's stage times miss them).
-    #[derive(Clone, Debug)]
-    struct FailsOnTheGrid(diveplane::scenario::ScenarioDepthLaw, f64);
-    impl DepthLaw for FailsOnTheGrid {
-        fn name(&self) -> &'static str {
-            self.0.name()
-        }
-        fn aux_names(&self) -> &'static [&'static str] {
-            self.0.aux_names()
-        }
-        fn diagnostics(&self) -> &'static [Diagnostic] {
-            self.0.diagnostics()
-        }
-        fn command(&self, input: &DepthInput, aux_rates: &mut [f64]) -> Result<DepthCommand, LawError> {
-            let on_grid = (input.t / 0.01).round() * 0.01 == input.t;
-            if input.t >= self.1 && on_grid {
-                return Err(LawError::BStarTooSmall { b_star: 0.0, threshold: 1.0 });
-            }
-            self.0.command(input, aux_rates)
-        }
-    }
     let s = Scenario::load(&common::paper_scenario("fig3_nominal")).unwrap();
     let l = s.closed_loop.clone();
     let sampling = Sampling { t_end: 3.0, dt: 0.01 };
     let stepper = || DormandPrince::new(Tolerances { rtol: 1e-8, atol: 1e-10, ..Default::default() });
-    let whole = ClosedLoop::new(l.plant().clone(), FailsOnTheGrid(l.depth_law().clone(), f64::INFINITY), *l.command())
-        .unwrap()
-        .run(stepper(), [0.0; 4], sampling);
+    let whole = ClosedLoop::new(
+        l.plant().clone(),
+        Forwarding::failing_from(l.depth_law().clone(), f64::INFINITY, sampling.dt),
+        *l.command(),
+    )
+    .unwrap()
+    .run(stepper(), [0.0; 4], sampling);
     assert!(whole.outcome.is_ok(), "{:?}", whole.outcome);
-    // Sample 103 sits inside a batch, not at its start.
+    // Sample 103 (t = 1.03 s) sits inside a batch, not at its start.
     let from = 1.03;
-    let failing = ClosedLoop::new(l.plant().clone(), FailsOnTheGrid(l.depth_law().clone(), from), *l.command())
-        .unwrap()
-        .run(stepper(), [0.0; 4], sampling);
+    let failing = ClosedLoop::new(
+        l.plant().clone(),
+        Forwarding::failing_from(l.depth_law().clone(), from, sampling.dt),
+        *l.command(),
+    )
+    .unwrap()
+    .run(stepper(), [0.0; 4], sampling);
     let err = failing.outcome.expect_err("fails at a sample");
     assert_eq!(err.time(), Some(from), "{err}");
     assert_eq!(failing.samples.len(), 103);

@@ -112,18 +112,19 @@ fn fig3_solver_statistics_are_pinned() {
 /// crossflow's |u|u make the right-hand side rough: the rule above took the rejections from
 /// 739 to 531 and the evaluations from 14,048 to 13,118. The rough right-hand side also makes
 /// the step sequence move with round-off: the crossflow from the breadth moments gave 13,082
-/// evaluations and libm's sin and cos 13,130 (1,649 steps, 539 rejected).
+/// evaluations, libm's sin and cos 13,130, and the wave's sine, cosine and decay through
+/// libm 13,094 (1,644 steps, 538 rejected).
 #[test]
 fn wave_solver_statistics_are_pinned() {
     let s = Scenario::load(&common::root().join("sweeps/base_fig3_waves.toml")).unwrap();
     let st = s.run().unwrap().stats;
-    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1649, 539, 13130), "{st:?}");
+    assert_eq!((st.accepted, st.rejected, st.rhs_evals), (1644, 538, 13094), "{st:?}");
 }
 
 /// Landing on kinks (`simulation.locate_kinks`) on the same wave: twice a wave period S
 /// crosses its boundary layer (2 eps wide) in about 5 ms, and the crossflow's split point
 /// w/q passes the hull's ends, so a step across them fails. Ending the retry on the located
-/// corner takes Dormand-Prince from 13,130 evaluations to 11,240 (and 605 evaluations of the
+/// corner takes Dormand-Prince from 13,094 evaluations to 11,240 (and 605 evaluations of the
 /// switching functions) and DOP853 from 33,753 to 20,398 (and 1,333). Dormand-Prince's z comes
 /// closer to a tight reference (DOP853 at rtol 1e-11, which Dormand-Prince at 1e-11 with
 /// kinks located meets to 5e-12 m); DOP853's stays within the tolerance.
@@ -142,7 +143,7 @@ fn locating_kinks_on_the_wave_saves_evaluations_within_the_tolerance() {
     };
     let (plain, located) = (with(Integrator::Dopri5(tol(false))), with(Integrator::Dopri5(tol(true))));
     let counts = |r: &diveplane::scenario::RunResult| (r.stats.accepted, r.stats.rejected, r.stats.rhs_evals);
-    assert_eq!(counts(&plain), (1649, 539, 13130));
+    assert_eq!(counts(&plain), (1644, 538, 13094));
     assert_eq!(counts(&located), (1517, 356, 11240));
     let (e_plain, e_located) = (z_error(&plain), z_error(&located));
     assert!(e_located < e_plain && e_located < 1e-6, "{e_located:e} against {e_plain:e}");

@@ -36,6 +36,10 @@ pub trait Lanes: Arith + Sub<f64, Output = Self> {
     fn map(self, mut f: impl FnMut(f64) -> f64) -> Self {
         Self::from_fn(|i| f(self.lane(i)))
     }
+    /// `libm::sincos` of each lane, to its bits (packed for `F64x4`: [`super::libm_lanes`]).
+    fn libm_sin_cos(self) -> (Self, Self);
+    /// `libm::exp` of each lane, to its bits (packed for `F64x4`: [`super::libm_lanes`]).
+    fn libm_exp(self) -> Self;
 }
 
 impl Lanes for f64 {
@@ -47,6 +51,14 @@ impl Lanes for f64 {
     #[inline(always)]
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
         f(0)
+    }
+    #[inline(always)]
+    fn libm_sin_cos(self) -> (Self, Self) {
+        libm::sincos(self)
+    }
+    #[inline(always)]
+    fn libm_exp(self) -> Self {
+        libm::exp(self)
     }
 }
 
@@ -192,6 +204,14 @@ impl Lanes for F64x4 {
     #[inline(always)]
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
         F64x4(core::array::from_fn(f))
+    }
+    #[inline(always)]
+    fn libm_sin_cos(self) -> (Self, Self) {
+        super::libm_lanes::sin_cos(self)
+    }
+    #[inline(always)]
+    fn libm_exp(self) -> Self {
+        super::libm_lanes::exp(self)
     }
 }
 

@@ -3,6 +3,7 @@
 
 pub mod dual;
 pub mod lanes;
+pub mod libm_lanes;
 
 macro_rules! unary {
     ($($name:ident),*) => {$(

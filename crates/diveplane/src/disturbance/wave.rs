@@ -16,6 +16,7 @@
 use super::{Disturbance, DisturbanceKind, Formulation, SeaBody};
 use crate::param::ParamError;
 use crate::vehicle::Forcing;
+use diveplane_core::math::lanes::Lanes;
 use serde::{Deserialize, Serialize};
 
 /// The fastest regular wave (rad/s): a 0.13 s period, shorter than any wave whose motion
@@ -157,26 +158,69 @@ impl WaveDisturbance {
     }
 }
 
+/// `e^{-k z}` and `(sin, cos)` of `omega t`, through libm in every build and lane
+/// ([`Lanes::libm_exp`]): the same bits on every platform, and in the sweep lanes, which
+/// evaluate four waves in one pass.
+#[inline(always)]
+fn decay_and_phase<T: Lanes>(decay: T, frequency: T, t: T, z: T) -> (T, (T, T)) {
+    ((-decay * z).libm_exp(), (frequency * t).libm_sin_cos())
+}
+
+/// The run-time values of waves side by side, one per lane ([`Lanes`]: `f64` for one wave,
+/// `F64x4` for the four runs of `sim::lanes`), and their Eq. (2) loads.
+#[derive(Clone, Copy, Debug)]
+pub struct WaveLanes<T> {
+    frequency: T,
+    decay: T,
+    /// F_d, M_d and the fluid velocity's amplitude.
+    amplitudes: [T; 3],
+    /// (cos, sin) of their phases.
+    phases: [(T, T); 3],
+}
+
+impl<T: Lanes> WaveLanes<T> {
+    /// The waves `wave(0), wave(1), ...`, one per lane.
+    #[inline(always)]
+    pub fn gather<'a>(wave: impl Fn(usize) -> &'a WaveDisturbance) -> Self {
+        let field = |f: &dyn Fn(&WaveDisturbance) -> f64| T::from_fn(|i| f(wave(i)));
+        Self {
+            frequency: field(&|w| w.wave.frequency),
+            decay: field(&|w| w.wave.decay),
+            amplitudes: [
+                field(&|w| w.wave.force_amplitude),
+                field(&|w| w.wave.moment_amplitude),
+                field(&|w| w.wave.fluid_velocity_amplitude),
+            ],
+            phases: [0, 1, 2].map(|k| (field(&|w| w.phases[k].0), field(&|w| w.phases[k].1))),
+        }
+    }
+
+    /// (f_d, m_d, z'_f) of Eq. (2) in every lane at its time `t` and depth `z`.
+    #[inline(always)]
+    pub fn at(&self, t: T, z: T) -> Forcing<T> {
+        let (decay, (s, c)) = decay_and_phase(self.decay, self.frequency, t, z);
+        // sin(omega t + alpha) = sin(omega t) cos(alpha) + cos(omega t) sin(alpha).
+        let wave = |(ca, sa): (T, T)| s * ca + c * sa;
+        let [force, moment, velocity] = self.amplitudes;
+        Forcing {
+            heave: force * decay * wave(self.phases[0]),
+            pitch: moment * decay * wave(self.phases[1]),
+            zdot_fluid: velocity * wave(self.phases[2]),
+        }
+    }
+}
+
 impl Disturbance for WaveDisturbance {
     fn at(&self, t: f64, z: f64) -> Forcing<f64> {
-        let w = &self.wave;
-        let decay = (-w.decay * z).exp();
-        let (s, c) = (w.frequency * t).sin_cos();
-        // sin(omega t + alpha) = sin(omega t) cos(alpha) + cos(omega t) sin(alpha).
-        let wave = |(ca, sa): (f64, f64)| s * ca + c * sa;
-        Forcing {
-            heave: w.force_amplitude * decay * wave(self.phases[0]),
-            pitch: w.moment_amplitude * decay * wave(self.phases[1]),
-            zdot_fluid: w.fluid_velocity_amplitude * wave(self.phases[2]),
-        }
+        WaveLanes::gather(|_| self).at(t, z)
     }
 
     fn pressure_head(&self, t: f64, _x: f64, z: f64) -> f64 {
         let w = &self.wave;
-        let (s, c) = (w.frequency * t).sin_cos();
+        let (decay, (s, c)) = decay_and_phase(w.decay, w.frequency, t, z);
         // cos(omega t + alpha) = cos(omega t) cos(alpha) - sin(omega t) sin(alpha).
         let (ca, sa) = self.phases[2];
-        w.fluid_velocity_amplitude / w.frequency * (-w.decay * z).exp() * (c * ca - s * sa)
+        w.fluid_velocity_amplitude / w.frequency * decay * (c * ca - s * sa)
     }
 
     fn describe(&self) -> String {

@@ -10,7 +10,7 @@ use crate::vehicle::{FlowKinematics, Forcing};
 use std::fmt::Debug;
 
 pub use sea::SeaBody;
-pub use wave::{RegularWave, WaveDisturbance};
+pub use wave::{RegularWave, WaveDisturbance, WaveLanes};
 
 /// A disturbance acting on the vehicle at time `t` (s) and depth `z` (m), in one of two
 /// readings ([`Formulation`]): given loads (heave force N, pitch moment N m) and a vertical
@@ -116,11 +116,17 @@ pub trait DisturbanceKind {
 pub trait DynDisturbance: Disturbance + Debug + Send + Sync {
     /// A boxed copy.
     fn clone_box(&self) -> Box<dyn DynDisturbance>;
+    /// Itself, for a caller that handles one kind in its own way (`sim::lanes` evaluates
+    /// four runs' regular waves in one pass).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 impl<T: Disturbance + Clone + Debug + Send + Sync + 'static> DynDisturbance for T {
     fn clone_box(&self) -> Box<dyn DynDisturbance> {
         Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

@@ -113,9 +113,9 @@ impl Default for RegularWave {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WaveDisturbance {
     wave: RegularWave,
-    /// (cos, sin) of the force, moment and fluid-velocity phases, so that an evaluation
-    /// takes one `sin_cos` of omega t.
-    phases: [(f64, f64); 3],
+    /// Its run-time values, with the (cos, sin) of its phases, so that an evaluation takes
+    /// one `sin_cos` of omega t.
+    values: WaveLanes<f64>,
 }
 
 impl WaveDisturbance {
@@ -143,8 +143,13 @@ impl WaveDisturbance {
 
     fn from_valid(wave: RegularWave) -> Self {
         let cs = |a: f64| (a.cos(), a.sin());
-        let phases = [cs(wave.force_phase), cs(wave.moment_phase), cs(wave.fluid_velocity_phase)];
-        Self { wave, phases }
+        let values = WaveLanes {
+            frequency: wave.frequency,
+            decay: wave.decay,
+            amplitudes: [wave.force_amplitude, wave.moment_amplitude, wave.fluid_velocity_amplitude],
+            phases: [cs(wave.force_phase), cs(wave.moment_phase), cs(wave.fluid_velocity_phase)],
+        };
+        Self { wave, values }
     }
 
     /// The Section C wave of the paper.
@@ -155,6 +160,11 @@ impl WaveDisturbance {
     /// The wave's parameters.
     pub fn params(&self) -> &RegularWave {
         &self.wave
+    }
+
+    /// Its run-time values, which [`WaveLanes::gather`] puts side by side.
+    pub fn lanes(&self) -> &WaveLanes<f64> {
+        &self.values
     }
 }
 
@@ -168,7 +178,7 @@ fn decay_and_phase<T: Lanes>(decay: T, frequency: T, t: T, z: T) -> (T, (T, T)) 
 
 /// The run-time values of waves side by side, one per lane ([`Lanes`]: `f64` for one wave,
 /// `F64x4` for the four runs of `sim::lanes`), and their Eq. (2) loads.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WaveLanes<T> {
     frequency: T,
     decay: T,
@@ -181,17 +191,17 @@ pub struct WaveLanes<T> {
 impl<T: Lanes> WaveLanes<T> {
     /// The waves `wave(0), wave(1), ...`, one per lane.
     #[inline(always)]
-    pub fn gather<'a>(wave: impl Fn(usize) -> &'a WaveDisturbance) -> Self {
-        let field = |f: &dyn Fn(&WaveDisturbance) -> f64| T::from_fn(|i| f(wave(i)));
+    pub fn gather<'a>(wave: impl Fn(usize) -> &'a WaveLanes<f64>) -> Self {
+        let field = |f: fn(&WaveLanes<f64>) -> f64| T::from_fn(|i| f(wave(i)));
         Self {
-            frequency: field(&|w| w.wave.frequency),
-            decay: field(&|w| w.wave.decay),
-            amplitudes: [
-                field(&|w| w.wave.force_amplitude),
-                field(&|w| w.wave.moment_amplitude),
-                field(&|w| w.wave.fluid_velocity_amplitude),
+            frequency: field(|w| w.frequency),
+            decay: field(|w| w.decay),
+            amplitudes: [field(|w| w.amplitudes[0]), field(|w| w.amplitudes[1]), field(|w| w.amplitudes[2])],
+            phases: [
+                (field(|w| w.phases[0].0), field(|w| w.phases[0].1)),
+                (field(|w| w.phases[1].0), field(|w| w.phases[1].1)),
+                (field(|w| w.phases[2].0), field(|w| w.phases[2].1)),
             ],
-            phases: [0, 1, 2].map(|k| (field(&|w| w.phases[k].0), field(&|w| w.phases[k].1))),
         }
     }
 
@@ -212,14 +222,14 @@ impl<T: Lanes> WaveLanes<T> {
 
 impl Disturbance for WaveDisturbance {
     fn at(&self, t: f64, z: f64) -> Forcing<f64> {
-        WaveLanes::gather(|_| self).at(t, z)
+        self.values.at(t, z)
     }
 
     fn pressure_head(&self, t: f64, _x: f64, z: f64) -> f64 {
         let w = &self.wave;
         let (decay, (s, c)) = decay_and_phase(w.decay, w.frequency, t, z);
         // cos(omega t + alpha) = cos(omega t) cos(alpha) - sin(omega t) sin(alpha).
-        let (ca, sa) = self.phases[2];
+        let (ca, sa) = self.values.phases[2];
         w.fluid_velocity_amplitude / w.frequency * decay * (c * ca - s * sa)
     }
 

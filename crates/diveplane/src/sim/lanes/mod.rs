@@ -1,10 +1,11 @@
 //! Several runs of the Eq. (56) loop integrated at once, one per [`F64x4`] lane: the plant of
 //! Eq. (1/5) with its crossflow and hydrostatics, the Section C wave of Eq. (2) (or calm
 //! water), the Eq. (56) law with its integral state, and the fourth-order command model. The
-//! law's closed form (one nominal model for every run) and the stepper's stage sums are
-//! evaluated for four states in one pass; sine and cosine, the breadth moments, the wave, the
-//! command model and each run's own plant rows stay scalar, per lane. A run's output samples
-//! wait until it has four, across steps, and the law evaluates them together.
+//! law's closed form (one nominal model for every run), the stepper's stage sums, sine and
+//! cosine of theta and a regular wave in every lane are evaluated for four states in one pass
+//! (the last two through `math::libm_lanes`, libm's bits); the breadth moments, the command
+//! model, any other disturbance and each run's own plant rows stay scalar, per lane. A run's
+//! output samples wait until it has four, across steps, and the law evaluates them together.
 //!
 //! Two ways to step four lanes with Dormand-Prince 5(4) (the stepper of
 //! [`super::DormandPrince`], to the bit):
@@ -28,7 +29,7 @@ use super::integrator::dopri5::{
 use super::integrator::{StepStats, Tolerances};
 use super::Sample;
 use crate::control::{DepthCommand, DepthInput, DepthLaw, DorsalOnlyController, DorsalOutput, FoilForcing, LawError};
-use crate::disturbance::{Disturbance, Disturbances};
+use crate::disturbance::{Disturbance, Disturbances, WaveDisturbance, WaveLanes};
 use crate::scenario::{Integrator, Scenario};
 use crate::scenario::{SampleMetrics, Summary};
 use crate::vehicle::{CamberActuator, Forcing, PlantModel};
@@ -39,6 +40,9 @@ use diveplane_core::math::lanes::{F64x4, Lanes, LANES};
 
 /// Live loop states: `(z, w, q, theta, int_xi1, y_r, y_r', y_r'', y_r''')`.
 const N: usize = 9;
+
+// A batch of samples is one `F64x4` of thetas.
+const _: () = assert!(SAMPLE_BATCH == LANES);
 
 /// How the lanes share (or do not share) the step size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +73,9 @@ pub enum LanesError {
 struct Case<'a> {
     plant: &'a PlantModel,
     disturbance: &'a Disturbances,
+    /// The disturbance when it is one regular wave (the sweeps' calm runs are waves of zero
+    /// amplitude): four lanes of those evaluate it in one pass.
+    wave: Option<&'a WaveLanes<f64>>,
     camber: &'a CamberActuator,
     x0: [f64; N],
     shares_moments: bool,
@@ -125,6 +132,10 @@ fn case(s: &Scenario) -> Result<(Case<'_>, Shared<'_>), LanesError> {
     let case = Case {
         plant: l.plant().plant(),
         disturbance: l.disturbance(),
+        wave: match l.disturbance().parts() {
+            [one] => one.as_any().downcast_ref::<WaveDisturbance>().map(WaveDisturbance::lanes),
+            _ => None,
+        },
         camber: l.camber_actuator(),
         x0: core::array::from_fn(|i| x0[i]),
         shares_moments: l.shares_breadth_moments(),
@@ -320,23 +331,34 @@ impl Runner<'_> {
         let lanes = T::COUNT;
         let law_profile = sh.law.model().profile();
         let case_of = |i: usize| &self.cases[run[i].unwrap_or(0)];
-        // Scalar per lane: sin and cos, the breadth moments, the wave and the command model.
-        let mut trig = [(0.0, 0.0); LANES];
-        let mut moments = [[0.0; 4]; LANES];
+        // sin and cos of theta, and a wave in every lane, in one pass (libm's bits).
+        let tr = x[3].libm_sin_cos();
+        let trig: [(f64, f64); LANES] =
+            core::array::from_fn(|i| if i < lanes { (tr.0.lane(i), tr.1.lane(i)) } else { (0.0, 1.0) });
+        let waves: [_; LANES] = core::array::from_fn(|i| case_of(i.min(lanes - 1)).wave);
         let mut forcing = [Forcing::default(); LANES];
+        let all_waves = if let [Some(a), Some(b), Some(c), Some(d)] = waves { Some([a, b, c, d]) } else { None };
+        if let Some(waves) = all_waves {
+            let f = WaveLanes::<T>::gather(|i| waves[i]).at(T::from_fn(|i| t[i]), x[0]);
+            for (i, fi) in forcing.iter_mut().enumerate().take(lanes) {
+                *fi = Forcing { heave: f.heave.lane(i), pitch: f.pitch.lane(i), zdot_fluid: f.zdot_fluid.lane(i) };
+            }
+        }
+        // Per lane: the breadth moments, any other disturbance and the command model.
+        let mut moments = [[0.0; 4]; LANES];
         let mut reference = [[0.0; 4]; LANES];
         let mut command_rate = [0.0; LANES];
         for i in 0..lanes {
             let lane = |k: usize| x[k].lane(i);
-            trig[i] = diveplane_core::math::sin_cos(lane(3));
             moments[i] = law_profile.moments(lane(1), lane(2));
-            forcing[i] = case_of(i).disturbance.at(t[i], lane(0));
+            if all_waves.is_none() {
+                forcing[i] = case_of(i).disturbance.at(t[i], lane(0));
+            }
             let mut rates = [0.0; 4];
             reference[i] = sh.command.model_reference(&[lane(5), lane(6), lane(7), lane(8)], sh.target, &mut rates);
             command_rate[i] = rates[3];
         }
         let p = [x[0], x[1], x[2], x[3]];
-        let tr = (T::from_fn(|i| trig[i].0), T::from_fn(|i| trig[i].1));
         let m = core::array::from_fn(|k| T::from_fn(|i| moments[i][k]));
         let r = core::array::from_fn(|k| T::from_fn(|i| reference[i][k]));
         let law = T::camber(sh.law, p, tr, m, x[4], r).map_err(|_| {
@@ -427,11 +449,11 @@ impl Runner<'_> {
         }
         let mut integral = [[0.0]; SAMPLE_BATCH];
         let mut reference = [[0.0; 4]; SAMPLE_BATCH];
-        let mut trig = [(0.0, 1.0); SAMPLE_BATCH];
+        let (sin, cos) = F64x4::from_fn(|i| xs[i.min(n - 1)][3]).libm_sin_cos();
+        let trig: [_; SAMPLE_BATCH] = core::array::from_fn(|i| (sin.0[i], cos.0[i]));
         for (i, x) in xs.iter().enumerate().take(n) {
             integral[i] = [x[4]];
             reference[i] = sh.command.model_reference(&[x[5], x[6], x[7], x[8]], sh.target, &mut [0.0; 4]);
-            trig[i] = diveplane_core::math::sin_cos(x[3]);
         }
         let input = |i: usize| DepthInput {
             t: ts[i],

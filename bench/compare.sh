@@ -21,7 +21,9 @@
 # BENCH_ROUNDS (default 15), BENCH_WORK (default bench/.work), BENCH_BIN (a diveplane binary
 # to use instead of building one with cargo; when set, no cargo build runs), BENCH_SWEEP
 # (default 1; 0 leaves out the accuracy/work sweep), BENCH_FAST (default 1; 0 leaves out the
-# rows of the `fast` build profile), BENCH_FAST_BIN (a ready `fast` build).
+# rows of the `fast` build profile), BENCH_FAST_BIN (a ready `fast` build), BENCH_NATIVE
+# (default 1; 0 leaves out the row of a `fast` build with -C target-cpu=native, which builds
+# into target/native), BENCH_NATIVE_BIN (a ready one).
 set -euo pipefail
 bench="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$bench/.." && pwd)"
@@ -54,6 +56,18 @@ if [ "${BENCH_FAST:-1}" != 0 ]; then
     fast_bin="$root/target/fast/diveplane"
   fi
   fast=(--ours "label=fast profile;bin=$fast_bin" --ours "label=fast profile, state outputs;bin=$fast_bin;args=--outputs state")
+  # The same built for this CPU (AVX lanes where it has them), as numba's JIT compiles for
+  # the host: BENCH_NATIVE_BIN names a ready build, BENCH_NATIVE=0 leaves the row out.
+  if [ "${BENCH_NATIVE:-1}" != 0 ]; then
+    if [ -n "${BENCH_NATIVE_BIN:-}" ]; then
+      native_bin="$BENCH_NATIVE_BIN"
+    else
+      (cd "$root" && CARGO_TARGET_DIR="$root/target/native" RUSTFLAGS="-C target-cpu=native" \
+        cargo build --profile fast --quiet -p diveplane-cli)
+      native_bin="$root/target/native/fast/diveplane"
+    fi
+    fast+=(--ours "label=fast profile, target-cpu=native;bin=$native_bin")
+  fi
 fi
 scenario="$root/scenarios/paper/fig3_nominal.toml"
 "$bin" export-model "$scenario" > "$work/model.json"

@@ -70,10 +70,54 @@ pub const LANES: usize = 4;
 #[repr(C, align(32))]
 pub struct F64x4(pub [f64; LANES]);
 
-/// The lane-wise operations: two SSE2 registers on x86_64 (where SSE2 is always there; LLVM
-/// does not pack the array form by itself), the array elsewhere. The same IEEE operation per
-/// lane either way.
-#[cfg(target_arch = "x86_64")]
+/// The lane-wise operations: one AVX register where the build targets AVX
+/// (`RUSTFLAGS="-C target-cpu=native"` on a CPU that has it), else two SSE2 registers on
+/// x86_64 (where SSE2 is always there; LLVM does not pack the array form by itself), the
+/// array elsewhere. The same IEEE operation per lane in every case, so the same bits.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+mod packed {
+    use super::F64x4;
+    use core::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd,
+        _mm256_sub_pd,
+    };
+
+    #[inline(always)]
+    fn load(v: &F64x4) -> __m256d {
+        // SAFETY: the build enables AVX; the load reads the array's four f64.
+        unsafe { _mm256_loadu_pd(v.0.as_ptr()) }
+    }
+
+    #[inline(always)]
+    fn store(v: __m256d) -> F64x4 {
+        let mut out = F64x4([0.0; 4]);
+        // SAFETY: as in `load`; the store writes the four f64 of `out`.
+        unsafe { _mm256_storeu_pd(out.0.as_mut_ptr(), v) };
+        out
+    }
+
+    macro_rules! packed_op {
+        ($name:ident, $intr:ident) => {
+            #[inline(always)]
+            pub(super) fn $name(a: F64x4, b: F64x4) -> F64x4 {
+                // SAFETY: the build enables AVX.
+                store(unsafe { $intr(load(&a), load(&b)) })
+            }
+        };
+    }
+    packed_op!(add, _mm256_add_pd);
+    packed_op!(sub, _mm256_sub_pd);
+    packed_op!(mul, _mm256_mul_pd);
+    packed_op!(div, _mm256_div_pd);
+
+    #[inline(always)]
+    pub(super) fn broadcast(v: f64) -> F64x4 {
+        // SAFETY: the build enables AVX.
+        store(unsafe { _mm256_set1_pd(v) })
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", not(target_feature = "avx")))]
 mod packed {
     use super::F64x4;
     use core::arch::x86_64::{

@@ -17,6 +17,8 @@ fn per_lane_control_gives_every_run_the_bits_of_a_scalar_run() {
     let reference: Vec<_> = scenarios.iter().map(|s| s.run_summary().unwrap()).collect();
     for control in [Control::Scalar, Control::PerLane] {
         let lanes = run(&refs, control).unwrap();
+        // The calm runs are waves of zero amplitude: every evaluation takes the wave in one pass.
+        assert_eq!(lanes.wave_passes, lanes.vector_evals, "{control:?}");
         for (k, (got, want)) in lanes.summaries.iter().zip(&reference).enumerate() {
             let got = got.as_ref().unwrap_or_else(|t| panic!("{control:?}: run {k} failed at {t} s"));
             assert_eq!(
@@ -25,6 +27,25 @@ fn per_lane_control_gives_every_run_the_bits_of_a_scalar_run() {
                 "{control:?}: run {k}"
             );
         }
+    }
+}
+
+#[test]
+fn lanes_mixing_calm_water_with_waves_evaluate_each_sea_alone_with_the_same_bits() {
+    // Runs 0, 3 and 4 in calm water (no disturbance at all, not a wave of zero amplitude):
+    // a set of four lanes holding one of them evaluates each lane's sea on its own.
+    let mut scenarios = diveplane_sweep::scenarios(&sweep(), 0..7).unwrap();
+    for k in [0, 3, 4] {
+        let s = &mut scenarios[k];
+        s.closed_loop = s.closed_loop.clone().with_disturbance(diveplane::disturbance::Disturbances::default());
+    }
+    let refs: Vec<_> = scenarios.iter().collect();
+    let lanes = run(&refs, Control::PerLane).unwrap();
+    assert!(lanes.wave_passes < lanes.vector_evals, "{} of {}", lanes.wave_passes, lanes.vector_evals);
+    for (k, (got, s)) in lanes.summaries.iter().zip(&scenarios).enumerate() {
+        let got = got.as_ref().unwrap_or_else(|t| panic!("run {k} failed at {t} s"));
+        let want = s.run_summary().unwrap();
+        assert_eq!(serde_json::to_string(got).unwrap(), serde_json::to_string(&want).unwrap(), "run {k}");
     }
 }
 

@@ -97,6 +97,9 @@ pub struct LaneRuns {
     pub summaries: Vec<Result<Summary, f64>>,
     /// Right-hand sides evaluated, counting four lanes as one (`Control::Scalar`: one run).
     pub vector_evals: u64,
+    /// Of those, the ones whose lanes' waves were evaluated in one pass (every lane's sea one
+    /// regular wave).
+    pub wave_passes: u64,
 }
 
 fn unsupported(s: &Scenario, reason: &'static str) -> LanesError {
@@ -174,8 +177,8 @@ pub fn run_with_progress(
         }
         cases.push(c);
     }
-    let Some(shared) = shared else { return Ok(LaneRuns { summaries: Vec::new(), vector_evals: 0 }) };
-    let mut runner = Runner { shared: &shared, cases: &cases, vector_evals: 0, progress };
+    let Some(shared) = shared else { return Ok(LaneRuns { summaries: Vec::new(), vector_evals: 0, wave_passes: 0 }) };
+    let mut runner = Runner { shared: &shared, cases: &cases, vector_evals: 0, wave_passes: 0, progress };
     let summaries = match control {
         Control::Scalar => (0..cases.len()).map(|i| runner.per_lane::<f64>(&[i])).flat_map(|v| v.into_iter()).collect(),
         Control::PerLane => runner.per_lane::<F64x4>(&(0..cases.len()).collect::<Vec<_>>()),
@@ -183,7 +186,7 @@ pub fn run_with_progress(
             (0..cases.len()).collect::<Vec<_>>().chunks(LANES).flat_map(|c| runner.lockstep(c)).collect()
         }
     };
-    Ok(LaneRuns { summaries, vector_evals: runner.vector_evals })
+    Ok(LaneRuns { summaries, vector_evals: runner.vector_evals, wave_passes: runner.wave_passes })
 }
 
 /// The loop's state of every lane, component by component.
@@ -303,6 +306,7 @@ struct Runner<'a> {
     shared: &'a Shared<'a>,
     cases: &'a [Case<'a>],
     vector_evals: u64,
+    wave_passes: u64,
     progress: &'a mut dyn FnMut(usize),
 }
 
@@ -339,6 +343,7 @@ impl Runner<'_> {
         let mut forcing = [Forcing::default(); LANES];
         let all_waves = if let [Some(a), Some(b), Some(c), Some(d)] = waves { Some([a, b, c, d]) } else { None };
         if let Some(waves) = all_waves {
+            self.wave_passes += 1;
             let f = WaveLanes::<T>::gather(|i| waves[i]).at(T::from_fn(|i| t[i]), x[0]);
             for (i, fi) in forcing.iter_mut().enumerate().take(lanes) {
                 *fi = Forcing { heave: f.heave.lane(i), pitch: f.pitch.lane(i), zdot_fluid: f.zdot_fluid.lane(i) };

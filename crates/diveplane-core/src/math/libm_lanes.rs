@@ -4,9 +4,11 @@
 //!
 //! These are the FreeBSD msun algorithms that the `libm` crate ports, written again on
 //! [`F64x4`] so that the polynomials and the argument reduction run packed. Each lane's
-//! argument class is checked first; a lane outside the classes written here (tiny, huge or
-//! not finite, or an angle so close to a multiple of pi/2 that libm takes a second reduction
-//! round) is handed to `libm` itself. The tests hold each lane to libm's bits.
+//! argument class is checked first; a lane outside the classes written here is handed to
+//! `libm` itself: tiny, huge or not finite; just past one of libm's high-word thresholds
+//! below 9 pi/4; a remainder after the first reduction round below 2^-16 of the argument
+//! (where libm may take a second round); and a lane at or below pi/4 in a batch that needs
+//! the reduction. The tests hold each lane to libm's bits.
 
 use super::lanes::{Arith, F64x4, LANES};
 

@@ -142,7 +142,7 @@ impl WaveDisturbance {
     }
 
     fn from_valid(wave: RegularWave) -> Self {
-        let cs = |a: f64| (a.cos(), a.sin());
+        let cs = |a: f64| (diveplane_core::math::cos(a), diveplane_core::math::sin(a));
         let values = WaveLanes {
             frequency: wave.frequency,
             decay: wave.decay,
@@ -169,8 +169,9 @@ impl WaveDisturbance {
 }
 
 /// `e^{-k z}` and `(sin, cos)` of `omega t`, through libm in every build and lane
-/// ([`Lanes::libm_exp`]): the same bits on every platform, and in the sweep lanes, which
-/// evaluate four waves in one pass.
+/// ([`Lanes::libm_exp`]): the same bits on every platform where libm computes in software
+/// (all but 32-bit x86 without SSE), and in the sweep lanes, which evaluate four waves in
+/// one pass.
 #[inline(always)]
 fn decay_and_phase<T: Lanes>(decay: T, frequency: T, t: T, z: T) -> (T, (T, T)) {
     ((-decay * z).libm_exp(), (frequency * t).libm_sin_cos())

@@ -136,7 +136,7 @@ fn case(s: &Scenario) -> Result<(Case<'_>, Shared<'_>), LanesError> {
         plant: l.plant().plant(),
         disturbance: l.disturbance(),
         wave: match l.disturbance().parts() {
-            [one] => one.as_any().downcast_ref::<WaveDisturbance>().map(WaveDisturbance::lanes),
+            [one] => (**one).as_any().downcast_ref::<WaveDisturbance>().map(WaveDisturbance::lanes),
             _ => None,
         },
         camber: l.camber_actuator(),
@@ -334,7 +334,9 @@ impl Runner<'_> {
         let sh = self.shared;
         let lanes = T::COUNT;
         let law_profile = sh.law.model().profile();
-        let case_of = |i: usize| &self.cases[run[i].unwrap_or(0)];
+        // An idle lane repeats a live lane's run, so that its sea does not break the wave's pass.
+        let donor = run.iter().flatten().next().copied().unwrap_or(0);
+        let case_of = |i: usize| &self.cases[run[i].unwrap_or(donor)];
         // sin and cos of theta, and a wave in every lane, in one pass (libm's bits).
         let tr = x[3].libm_sin_cos();
         let trig: [(f64, f64); LANES] =
